@@ -1,0 +1,26 @@
+//! One module per subcommand.
+
+pub mod dispersion;
+pub mod envelope;
+pub mod fit;
+pub mod modes;
+pub mod rigid_ring;
+pub mod tables;
+
+use crate::cli::{Cli, Command};
+use crate::error::Result;
+
+/// Runs one parsed command line.
+///
+/// # Errors
+/// Whatever the subcommand reports; the caller prints it and exits non-zero.
+pub fn run(cli: &Cli) -> Result<()> {
+    match &cli.command {
+        Command::Fit(a) => fit::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Dispersion(a) => dispersion::run(a),
+        Command::RigidRing(a) => rigid_ring::run(a),
+        Command::Envelope(a) => envelope::run(a),
+        Command::Tables(a) => tables::run(a),
+    }
+}

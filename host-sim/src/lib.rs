@@ -1,0 +1,13 @@
+//! Host tools of ringtire: the `ringtire` command line, file formats with units, figures.
+//!
+//! The library half exists so that the conformance tests can drive the same code as the binary.
+
+pub mod bundled;
+pub mod cli;
+pub mod commands;
+pub mod error;
+pub mod modal_file;
+pub mod output;
+pub mod plot;
+pub mod tire_file;
+pub mod units;

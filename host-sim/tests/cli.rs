@@ -1,0 +1,243 @@
+//! The `ringtire` binary's contract: JSON on stdout only with `--json`, and a clear one-line
+//! error naming the file and field (or option), with a non-zero exit, for every bad input.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn ringtire(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ringtire"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run ringtire")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A temporary file with the given content, removed on drop.
+struct Temp(PathBuf);
+
+impl Temp {
+    fn new(name: &str, text: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("ringtire-cli-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let p = dir.join(name);
+        let mut f = std::fs::File::create(&p).expect("create");
+        f.write_all(text.as_bytes()).expect("write");
+        Temp(p)
+    }
+    fn path(&self) -> &str {
+        self.0.to_str().expect("utf-8 path")
+    }
+}
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// Asserts a clean failure: non-zero exit, no panic, and every `needle` in the message.
+fn fails_with(o: &Output, needles: &[&str]) {
+    let e = stderr(o);
+    assert!(!o.status.success(), "expected failure, got success; stderr:\n{e}");
+    assert!(!e.contains("panicked"), "panic in:\n{e}");
+    assert!(!e.contains("RUST_BACKTRACE"), "backtrace hint in:\n{e}");
+    for n in needles {
+        assert!(e.contains(n), "missing {n:?} in:\n{e}");
+    }
+}
+
+const GOOD_TIRE: &str = r#"
+[tire]
+name = "test"
+[belt]
+mass = "8.75 kg"
+radius = "0.371 m"
+width = "0.175 m"
+[inflation]
+pressure = "35 psi"
+[ring]
+formulation = "paper"
+c_b = "0 (rad/s)^2"
+c_i = "29089 (rad/s)^2"
+c_r = "339062 (rad/s)^2"
+c_t = "78681 (rad/s)^2"
+"#;
+
+#[test]
+fn fit_json_has_the_documented_keys_and_nothing_else_on_stdout() {
+    let o = ringtire(&["fit", "../data/modes/p235-70r17-exp.toml", "--max-wave-number", "4", "--bending", "zero", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
+    for k in ["c_b", "c_i", "c_r", "c_t", "rms_error_hz"] {
+        assert!(v[k].is_number(), "{k}: {v}");
+    }
+    // Table 2, "5 exp. modes, cB = 0": 0, 29,089, 339,062, 78,681.
+    assert!((v["c_i"].as_f64().unwrap_or(0.0) - 29_089.0).abs() <= 1.0);
+    let p = v["predicted_hz"].as_array().expect("predicted_hz list");
+    assert_eq!(p.len(), 5);
+    assert!(p.iter().all(|e| e["wave_number"].is_u64() && e["frequency_hz"].is_number()));
+    // The other formulation's RMS is reported too (ring-model.md: about 0.58 Hz).
+    let c = v["other_formulation"]["rms_error_hz"].as_f64().expect("other RMS");
+    assert!((c - 0.58).abs() < 0.01, "{c}");
+    // The human table went to stderr.
+    assert!(stderr(&o).contains("RMS"));
+}
+
+#[test]
+fn tables_reproduce_the_paper() {
+    let o = ringtire(&["tables", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["failures"].as_array().map(Vec::len), Some(0), "{v}");
+    assert!(stderr(&o).contains("All checks pass."));
+}
+
+#[test]
+fn every_subcommand_runs_on_the_default_tire() {
+    for args in [
+        &["modes"][..],
+        &["dispersion", "--spin-hz", "5"],
+        &["rigid-ring", "--kfp", "1.51e6", "--iw", "1.06"],
+        &["rigid-ring", "--f1", "27.67 Hz", "--f2", "61.23"],
+        &["envelope"],
+    ] {
+        let mut a = args.to_vec();
+        a.push("--json");
+        let o = ringtire(&a);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let _: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    }
+}
+
+#[test]
+fn plots_are_written_as_svg() {
+    let dir = std::env::temp_dir().join(format!("ringtire-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for (name, args) in [
+        ("fit.svg", vec!["fit", "bundled:modes/p235-70r17-exp"]),
+        ("modes.svg", vec!["modes"]),
+        ("dispersion.svg", vec!["dispersion", "--spin-hz", "5"]),
+        ("envelope.svg", vec!["envelope"]),
+    ] {
+        let p = dir.join(name);
+        let ps = p.to_str().expect("path").to_owned();
+        let mut a = args.clone();
+        a.extend(["--plot", ps.as_str()]);
+        let o = ringtire(&a);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let svg = std::fs::read_to_string(&p).expect("svg written");
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{name}");
+        assert!(svg.contains("(Hz)") || svg.contains("(mm)"), "{name}: axis label with unit");
+    }
+    let o = ringtire(&["modes", "--plot", "/tmp/x.png"]);
+    fails_with(&o, &["--plot", "SVG"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn missing_file() {
+    fails_with(&ringtire(&["fit", "no/such/modes.toml"]), &["no/such/modes.toml", "cannot read"]);
+    fails_with(&ringtire(&["modes", "bundled:nope"]), &["bundled:nope", "bundled:"]);
+}
+
+#[test]
+fn bad_toml_names_file_and_line() {
+    let t = Temp::new("bad.toml", "[[mode]]\nwave_number = 0\nfrequency_hz = = 3\n");
+    fails_with(&ringtire(&["fit", t.path()]), &[t.path(), "line 3"]);
+}
+
+#[test]
+fn missing_field_in_modes_file() {
+    let t = Temp::new("nofreq.toml", "[[mode]]\nwave_number = 0\n");
+    fails_with(&ringtire(&["fit", t.path()]), &[t.path(), "frequency_hz"]);
+}
+
+#[test]
+fn bad_mode_values_name_the_field() {
+    let neg = Temp::new("neg.toml", "[[mode]]\nwave_number = 0\nfrequency_hz = 40\n[[mode]]\nwave_number = 1\nfrequency_hz = -60\n");
+    fails_with(&ringtire(&["fit", neg.path()]), &["mode[1].frequency_hz", "> 0"]);
+    let dup = Temp::new("dup.toml", "[[mode]]\nwave_number = 2\nfrequency_hz = 80\n[[mode]]\nwave_number = 2\nfrequency_hz = 81\n");
+    fails_with(&ringtire(&["fit", dup.path()]), &["wave_number", "more than once"]);
+    let wn = Temp::new("wn.toml", "[[mode]]\nwave_number = -1\nfrequency_hz = 80\n");
+    fails_with(&ringtire(&["fit", wn.path()]), &["mode[0].wave_number"]);
+    let damp = Temp::new("damp.toml", "[[mode]]\nwave_number = 1\nfrequency_hz = 80\ndamping_ratio = 3\n");
+    fails_with(&ringtire(&["fit", damp.path()]), &["mode[0].damping_ratio"]);
+}
+
+#[test]
+fn too_few_modes_and_singular_systems() {
+    fails_with(
+        &ringtire(&["fit", "../data/modes/p235-70r17-exp.toml", "--max-wave-number", "1"]),
+        &["2 modes selected", "4 coefficients"],
+    );
+    let t = Temp::new(
+        "singular.toml",
+        "[[mode]]\nwave_number = 4000000000\nfrequency_hz = 1e6\n[[mode]]\nwave_number = 4000000001\nfrequency_hz = 1e6\n[[mode]]\nwave_number = 4000000002\nfrequency_hz = 1e6\n",
+    );
+    fails_with(&ringtire(&["fit", t.path(), "--bending", "zero"]), &["singular"]);
+}
+
+#[test]
+fn unphysical_fit_is_reported_with_the_fit() {
+    // n = 1 below the torsion mode: cR = 2 w1^2 - cT < 0.
+    let t = Temp::new(
+        "unphysical.toml",
+        "[[mode]]\nwave_number = 0\nfrequency_hz = 60\n[[mode]]\nwave_number = 1\nfrequency_hz = 30\n[[mode]]\nwave_number = 2\nfrequency_hz = 80\n",
+    );
+    let o = ringtire(&["fit", t.path(), "--bending", "zero", "--json"]);
+    fails_with(&o, &["c_r", "physically meaningless"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON of the fit");
+    assert_eq!(v["unphysical"], "c_r");
+    assert!(v["c_r"].as_f64().unwrap_or(1.0) < 0.0);
+    assert!(stderr(&o).contains("cR"), "the fit table is shown");
+}
+
+#[test]
+fn tire_file_errors_name_the_field() {
+    let cases = [
+        ("belt.mass", GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75\""), "has no unit"),
+        ("belt.mass", GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75 stone\""), "unknown unit"),
+        ("belt.radius", GOOD_TIRE.replace("\"0.371 m\"", "\"-0.371 m\""), "> 0"),
+        ("inflation.pressure", GOOD_TIRE.replace("\"35 psi\"", "\"35 kg\""), "unknown unit"),
+        ("ring.c_r", GOOD_TIRE.replace("\"339062 (rad/s)^2\"", "\"-5 (rad/s)^2\""), "unphysical"),
+        ("ring.formulation", GOOD_TIRE.replace("\"paper\"", "\"fancy\""), "consistent"),
+        ("ring.c_t", GOOD_TIRE.replace("c_t = \"78681 (rad/s)^2\"", ""), "missing"),
+        ("ring", GOOD_TIRE.replace("[ring]", "[ring]\nidentify = { bending = \"zero\" }"), "not both"),
+        ("belt", GOOD_TIRE.replace("width = \"0.175 m\"", "width = \"0.175 m\"\ncolour = \"red\""), "colour"),
+    ];
+    for (field, text, needle) in cases {
+        let t = Temp::new(&format!("tire-{}.toml", field.replace('.', "-")), &text);
+        fails_with(&ringtire(&["modes", t.path()]), &[t.path(), field, needle]);
+    }
+    let good = Temp::new("good.toml", GOOD_TIRE);
+    assert!(ringtire(&["modes", good.path()]).status.success());
+}
+
+#[test]
+fn dispersion_past_the_critical_speed_is_an_error() {
+    // n = 2 of the default tire: critical spin = f2 * 5/3, about 143 Hz.
+    fails_with(&ringtire(&["dispersion", "--spin-hz", "200"]), &["critical speed"]);
+    fails_with(&ringtire(&["dispersion", "--spin-hz", "5", "--step", "0"]), &["--step"]);
+}
+
+#[test]
+fn rigid_ring_errors() {
+    fails_with(&ringtire(&["rigid-ring", "--f1", "150", "--f2", "200"]), &["no positive footprint stiffness"]);
+    fails_with(&ringtire(&["rigid-ring", "--f1", "61", "--f2", "28"]), &["f1 < f2"]);
+    fails_with(&ringtire(&["rigid-ring"]), &["--f1"]);
+    fails_with(&ringtire(&["rigid-ring", "--kfp", "1.5 furlong", "--iw", "1"]), &["--footprint-stiffness", "unknown unit"]);
+    fails_with(&ringtire(&["rigid-ring", "--kfp", "0", "--iw", "1"]), &["FootprintStiffness"]);
+}
+
+#[test]
+fn envelope_errors() {
+    // gamma*h/pi = 2.2 mm of the deflection is taken up by the cleat: 1 mm leaves no footprint.
+    fails_with(&ringtire(&["envelope", "--deflections-mm", "1"]), &["--deflections-mm", "no footprint"]);
+    fails_with(&ringtire(&["envelope", "--gamma=-1"]), &["--gamma"]);
+    fails_with(&ringtire(&["envelope", "--cleat", "14 parsecs"]), &["--cleat", "unknown unit"]);
+}
