@@ -1,6 +1,12 @@
 //! Criterion benchmarks of the ring analytics: identification (Table 2 fit), the rolling
 //! dispersion and the rigid-ring eigenproblem. These are off the real-time path; the numbers
 //! size the setup cost of building coefficients.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)] // test code: a failed expectation is a test failure
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -141,6 +141,7 @@ pub fn fixed_frame(ring: &Ring, n: f64, spin: f64) -> Result<Branches, Dispersio
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
     use crate::{Formulation, RingCoefficients};

@@ -146,14 +146,22 @@ impl EnvelopeModel {
                 Err(EnvelopeError::BadParameter(field, v))
             }
         };
-        check(EnvelopeField::UnloadedRadius, unloaded_radius, unloaded_radius > 0.0)?;
+        check(
+            EnvelopeField::UnloadedRadius,
+            unloaded_radius,
+            unloaded_radius > 0.0,
+        )?;
         check(EnvelopeField::CleatSize, cleat_size, cleat_size >= 0.0)?;
         check(
             EnvelopeField::EnvelopmentFactor,
             envelopment_factor,
             envelopment_factor >= 0.0,
         )?;
-        check(EnvelopeField::RadialStiffness, radial_stiffness, radial_stiffness > 0.0)?;
+        check(
+            EnvelopeField::RadialStiffness,
+            radial_stiffness,
+            radial_stiffness > 0.0,
+        )?;
         Ok(Self {
             unloaded_radius,
             cleat_size,
@@ -227,7 +235,7 @@ impl EnvelopeModel {
         };
         Ok(EnvelopePoint {
             footprint_angle: phi1,
-            free_radius: rl / libm::cos(phi1), // Eq. 17
+            free_radius: rl / libm::cos(phi1),           // Eq. 17
             footprint_half_length: rl * libm::tan(phi1), // Eq. 17
             force: under + outside,
         })
@@ -245,6 +253,7 @@ impl EnvelopeModel {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 
@@ -289,10 +298,16 @@ mod tests {
     fn errors() {
         assert!(matches!(
             EnvelopeModel::new(0.0, 0.01, 0.5, 1.0, LineElement::Exact),
-            Err(EnvelopeError::BadParameter(EnvelopeField::UnloadedRadius, _))
+            Err(EnvelopeError::BadParameter(
+                EnvelopeField::UnloadedRadius,
+                _
+            ))
         ));
         let m = EnvelopeModel::new(0.392, 0.014, 0.5, 1.0, LineElement::Exact).unwrap();
-        assert!(matches!(m.evaluate(0.392), Err(EnvelopeError::NoContact { .. })));
+        assert!(matches!(
+            m.evaluate(0.392),
+            Err(EnvelopeError::NoContact { .. })
+        ));
         assert!(matches!(
             m.evaluate(-1.0),
             Err(EnvelopeError::BadParameter(EnvelopeField::LoadedRadius, _))

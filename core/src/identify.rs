@@ -338,7 +338,6 @@ impl ModeSet {
     }
 
     /// Fits the same options in both formulations; the entry for `options.formulation` first.
-    #[must_use]
     pub fn fit_both(&self, options: FitOptions) -> [Result<Fit, FitError>; 2] {
         let other = FitOptions {
             formulation: options.formulation.other(),
@@ -382,6 +381,7 @@ impl ModeSet {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 

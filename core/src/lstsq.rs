@@ -76,8 +76,15 @@ pub(crate) fn solve<const ROWS: usize>(
         }
         diag[k] = alpha;
     }
-    let largest = diag.iter().take(cols).fold(0.0_f64, |acc, d| acc.max(d.abs()));
-    if diag.iter().take(cols).any(|d| d.abs() <= RANK_TOL * largest) {
+    let largest = diag
+        .iter()
+        .take(cols)
+        .fold(0.0_f64, |acc, d| acc.max(d.abs()));
+    if diag
+        .iter()
+        .take(cols)
+        .any(|d| d.abs() <= RANK_TOL * largest)
+    {
         return Err(LstsqError::RankDeficient);
     }
     // Back substitution on R (diagonal in `diag`, strictly upper part in `m`).
@@ -96,6 +103,7 @@ pub(crate) fn solve<const ROWS: usize>(
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 
@@ -111,7 +119,9 @@ mod tests {
         b[1] = -2.0;
         b[2] = 10.0;
         let x = solve(&a, &b, 3, 3).unwrap();
-        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] + 2.0).abs() < 1e-12 && (x[2] - 3.0).abs() < 1e-12);
+        assert!(
+            (x[0] - 1.0).abs() < 1e-12 && (x[1] + 2.0).abs() < 1e-12 && (x[2] - 3.0).abs() < 1e-12
+        );
     }
 
     #[test]

@@ -16,8 +16,8 @@
 //! frequencies with `cR_a = cR + cI` and `cT_a = cT - cI` ([`dead_load_equivalent`]), and so maps
 //! to different `kR`, `kT`.
 
-use crate::ring::RingCoefficients;
 use crate::TWO_PI;
+use crate::ring::RingCoefficients;
 
 /// Belt mass and geometry.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -163,6 +163,7 @@ pub fn dead_load_equivalent(consistent: RingCoefficients) -> RingCoefficients {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 

@@ -244,7 +244,12 @@ pub fn identify(
         let t = e - lambda * mb;
         let p1 = r * r * t + s;
         let p0 = s * t;
-        [a * p0 - a * a * t, a * p1 - a * a, -lambda * p0, -lambda * p1]
+        [
+            a * p0 - a * a * t,
+            a * p1 - a * a,
+            -lambda * p0,
+            -lambda * p1,
+        ]
     };
     let [a1, b1, g1, d1] = coeffs(f1);
     let [a2, b2, g2, d2] = coeffs(f2);
@@ -313,6 +318,7 @@ pub fn identify(
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 
@@ -348,8 +354,15 @@ mod tests {
     fn inverse_recovers_forward() {
         let r = p235();
         let m = r.modes().unwrap();
-        let back = identify(r.belt_mass, r.belt_radius, r.c_r, r.c_t, m.frequencies_hz[0], m.frequencies_hz[1])
-            .unwrap();
+        let back = identify(
+            r.belt_mass,
+            r.belt_radius,
+            r.c_r,
+            r.c_t,
+            m.frequencies_hz[0],
+            m.frequencies_hz[1],
+        )
+        .unwrap();
         assert!((back.footprint_stiffness / r.footprint_stiffness - 1.0).abs() < 1e-6);
         assert!((back.wheel_inertia / r.wheel_inertia - 1.0).abs() < 1e-6);
     }
@@ -370,7 +383,10 @@ mod tests {
         bad.wheel_inertia = 0.0;
         assert_eq!(
             bad.modes(),
-            Err(RigidRingError::NotPositive(RigidRingField::WheelInertia, 0.0))
+            Err(RigidRingError::NotPositive(
+                RigidRingField::WheelInertia,
+                0.0
+            ))
         );
     }
 }

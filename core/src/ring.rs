@@ -55,7 +55,7 @@ impl Formulation {
         let m = n2 - 1.0;
         let d = n2 + 1.0;
         let inflation = match self {
-            Formulation::Paper => m * m / d,      // Eq. 3
+            Formulation::Paper => m * m / d,       // Eq. 3
             Formulation::Consistent => n2 * m / d, // follower-pressure ring
         };
         [n2 * m * m / d, inflation, n2 / d, 1.0 / d]
@@ -160,7 +160,11 @@ impl core::fmt::Display for RingError {
                     Coefficient::Radial | Coefficient::Tangential => "> 0",
                     Coefficient::Bending | Coefficient::Inflation => ">= 0",
                 };
-                write!(f, "{} = {v} (rad/s)^2 is unphysical: it must be {need}", c.field())
+                write!(
+                    f,
+                    "{} = {v} (rad/s)^2 is unphysical: it must be {need}",
+                    c.field()
+                )
             }
         }
     }
@@ -209,7 +213,10 @@ impl Ring {
     ///
     /// # Errors
     /// [`RingError`] names the first bad coefficient.
-    pub fn new(coefficients: RingCoefficients, formulation: Formulation) -> Result<Self, RingError> {
+    pub fn new(
+        coefficients: RingCoefficients,
+        formulation: Formulation,
+    ) -> Result<Self, RingError> {
         let named = [
             (Coefficient::Bending, coefficients.c_b, false),
             (Coefficient::Inflation, coefficients.c_i, false),
@@ -249,8 +256,7 @@ impl Ring {
     /// [`Self::torsion_omega`] for the torsion mode.
     #[must_use]
     pub fn omega_hat_sq(&self, n: f64) -> f64 {
-        self.coefficients
-            .omega_sq(self.formulation.belt_factors(n))
+        self.coefficients.omega_sq(self.formulation.belt_factors(n))
     }
 
     /// Frequency of belt mode `n >= 1` in Hz (Eq. 3); `n = 0` gives the torsion mode (Eq. 10).
@@ -284,6 +290,7 @@ impl Ring {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 

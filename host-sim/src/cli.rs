@@ -201,7 +201,12 @@ pub struct EnvelopeArgs {
     #[arg(long, value_name = "N/m^2")]
     pub kr: Option<String>,
     /// Deflections R0 - RL to tabulate, comma-separated [mm].
-    #[arg(long, value_name = "MM,...", value_delimiter = ',', default_value = "2.5,5,10,20,50")]
+    #[arg(
+        long,
+        value_name = "MM,...",
+        value_delimiter = ',',
+        default_value = "2.5,5,10,20,50"
+    )]
     pub deflections_mm: Vec<f64>,
     /// Line element along the footprint.
     #[arg(long, value_enum, default_value_t = LineElementArg::Exact)]

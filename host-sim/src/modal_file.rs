@@ -118,7 +118,10 @@ pub(crate) fn validate_modes(file: &str, table: &str, raw: &[RawMode]) -> Result
             Error::field(
                 file,
                 format!("{table}[{i}].wave_number"),
-                format!("{} must be an integer >= 0 (0 is the torsion mode)", m.wave_number),
+                format!(
+                    "{} must be an integer >= 0 (0 is the torsion mode)",
+                    m.wave_number
+                ),
             )
         })?;
         if let Some(d) = m.damping_ratio

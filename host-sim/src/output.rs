@@ -114,7 +114,7 @@ pub fn sig(v: f64, n: usize) -> String {
     }
     let mag = v.abs().log10().floor() as i32;
     let decimals = (n as i32 - 1 - mag).max(0) as usize;
-    if mag >= 6 || mag < -3 {
+    if !(-3..6).contains(&mag) {
         format!("{:.*e}", n.saturating_sub(1), v)
     } else {
         format!("{v:.decimals$}")
@@ -133,6 +133,7 @@ pub fn round_sig(v: f64, n: i32) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 

@@ -75,7 +75,9 @@ fn color(i: usize) -> RGBColor {
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -92,7 +94,10 @@ fn check_svg(path: &Path) -> Result<()> {
         Some(e) if e.eq_ignore_ascii_case("svg") => Ok(()),
         _ => Err(Error::option(
             "--plot",
-            format!("{}: figures are written as SVG: name the file *.svg", path.display()),
+            format!(
+                "{}: figures are written as SVG: name the file *.svg",
+                path.display()
+            ),
         )),
     }
 }
@@ -127,8 +132,18 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        let xs = bounds(chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
-        let ys = bounds(chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+        let xs = bounds(
+            chart
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.0)),
+        );
+        let ys = bounds(
+            chart
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1)),
+        );
         let mut c = ChartBuilder::on(&root)
             .caption(&chart.title, ("sans-serif", 22))
             .margin(16)
@@ -176,7 +191,9 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
                     c.draw_series(pts.iter().map(|&p| Cross::new(p, 6, col.stroke_width(2))))
                         .map_err(draw_err)?
                         .label(&s.name)
-                        .legend(move |(x, y)| Cross::new((x + 10, y), 5, legend_col.stroke_width(2)));
+                        .legend(move |(x, y)| {
+                            Cross::new((x + 10, y), 5, legend_col.stroke_width(2))
+                        });
                 }
             }
         }
@@ -254,12 +271,16 @@ pub fn bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
         let width = 0.8 / ncomp as f64;
         for (k, (name, values)) in chart.components.iter().enumerate() {
             let col = color(k);
-            c.draw_series(values.iter().enumerate().filter(|(_, v)| v.is_finite()).map(
-                |(i, &v)| {
-                    let x0 = i as f64 + 0.1 + k as f64 * width;
-                    Rectangle::new([(x0, 0.0), (x0 + width * 0.9, v)], col.filled())
-                },
-            ))
+            c.draw_series(
+                values
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.is_finite())
+                    .map(|(i, &v)| {
+                        let x0 = i as f64 + 0.1 + k as f64 * width;
+                        Rectangle::new([(x0, 0.0), (x0 + width * 0.9, v)], col.filled())
+                    }),
+            )
             .map_err(draw_err)?
             .label(name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], col.filled()));

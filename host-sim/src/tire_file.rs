@@ -315,9 +315,9 @@ fn ring_coefficients(
             let mut c = [0.0; 4];
             for ((slot, text), name) in c.iter_mut().zip(given).zip(names) {
                 let field = format!("ring.{name}");
-                let text = text
-                    .as_deref()
-                    .ok_or_else(|| Error::field(file, &field, "missing: give all four coefficients"))?;
+                let text = text.as_deref().ok_or_else(|| {
+                    Error::field(file, &field, "missing: give all four coefficients")
+                })?;
                 *slot = quantity(file, &field, text, Dimension::RingCoefficient)?;
             }
             Ok((RingCoefficients::from_array(c), RingOrigin::Given))

@@ -57,12 +57,7 @@ impl Dimension {
         const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
         match self {
             Dimension::Mass => &[("kg", 1.0), ("g", 1e-3), ("lb", 0.453_592_37)],
-            Dimension::Length => &[
-                ("m", 1.0),
-                ("cm", 1e-2),
-                ("mm", 1e-3),
-                ("in", 0.0254),
-            ],
+            Dimension::Length => &[("m", 1.0), ("cm", 1e-2), ("mm", 1e-3), ("in", 0.0254)],
             Dimension::Pressure => &[
                 ("Pa", 1.0),
                 ("kPa", 1e3),
@@ -71,19 +66,10 @@ impl Dimension {
                 ("psi", PSI),
             ],
             Dimension::Frequency => &[("Hz", 1.0), ("kHz", 1e3), ("rad/s", 1.0 / TWO_PI)],
-            Dimension::RingCoefficient => &[
-                ("(rad/s)^2", 1.0),
-                ("rad^2/s^2", 1.0),
-                ("1/s^2", 1.0),
-            ],
+            Dimension::RingCoefficient => &[("(rad/s)^2", 1.0), ("rad^2/s^2", 1.0), ("1/s^2", 1.0)],
             Dimension::StiffnessPerArea => &[("N/m^3", 1.0), ("MN/m^3", 1e6), ("N/mm^3", 1e9)],
             Dimension::StiffnessPerLength => &[("N/m^2", 1.0), ("MN/m^2", 1e6), ("N/mm^2", 1e6)],
-            Dimension::Stiffness => &[
-                ("N/m", 1.0),
-                ("kN/m", 1e3),
-                ("MN/m", 1e6),
-                ("N/mm", 1e3),
-            ],
+            Dimension::Stiffness => &[("N/m", 1.0), ("kN/m", 1e3), ("MN/m", 1e6), ("N/mm", 1e3)],
             Dimension::Inertia => &[("kg m^2", 1.0), ("kg*m^2", 1.0), ("kg.m^2", 1.0)],
             Dimension::Force => &[("N", 1.0), ("kN", 1e3), ("lbf", 4.448_221_615_260_5)],
             Dimension::Ratio => &[("", 1.0), ("%", 0.01)],
@@ -157,7 +143,8 @@ pub fn parse(text: &str, dimension: Dimension) -> Result<f64, UnitError> {
                 || c == '.'
                 || c == '_'
                 || ((c == '-' || c == '+')
-                    && (i == 0 || matches!(t.as_bytes().get(i.wrapping_sub(1)), Some(b'e' | b'E'))))
+                    && (i == 0
+                        || matches!(t.as_bytes().get(i.wrapping_sub(1)), Some(b'e' | b'E'))))
                 || ((c == 'e' || c == 'E') && i > 0))
         })
         .map_or(t.len(), |(i, _)| i);
@@ -197,6 +184,7 @@ pub fn parse_or_si(text: &str, dimension: Dimension) -> Result<f64, UnitError> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
     use super::*;
 
@@ -205,8 +193,14 @@ mod tests {
         assert_eq!(parse("8.75 kg", Dimension::Mass), Ok(8.75));
         assert!((parse("35 psi", Dimension::Pressure).unwrap() - 241_316.5).abs() < 0.1);
         assert!((parse("371 mm", Dimension::Length).unwrap() - 0.371).abs() < 1e-12);
-        assert_eq!(parse("29_089 (rad/s)^2", Dimension::RingCoefficient), Ok(29_089.0));
-        assert_eq!(parse("7.27e6 N/m^3", Dimension::StiffnessPerArea), Ok(7.27e6));
+        assert_eq!(
+            parse("29_089 (rad/s)^2", Dimension::RingCoefficient),
+            Ok(29_089.0)
+        );
+        assert_eq!(
+            parse("7.27e6 N/m^3", Dimension::StiffnessPerArea),
+            Ok(7.27e6)
+        );
         assert_eq!(parse("-1.5e-3m", Dimension::Length), Ok(-1.5e-3));
         assert_eq!(parse("3 %", Dimension::Ratio), Ok(0.03));
         assert_eq!(parse("0.03", Dimension::Ratio), Ok(0.03));
@@ -226,7 +220,10 @@ mod tests {
             parse("8.75 kg", Dimension::Length),
             Err(UnitError::UnknownUnit { .. })
         ));
-        assert!(matches!(parse("kg", Dimension::Mass), Err(UnitError::NoNumber(_))));
+        assert!(matches!(
+            parse("kg", Dimension::Mass),
+            Err(UnitError::NoNumber(_))
+        ));
         assert_eq!(parse_or_si("1.5e6", Dimension::Stiffness), Ok(1.5e6));
         assert_eq!(parse_or_si("1.5 MN/m", Dimension::Stiffness), Ok(1.5e6));
     }

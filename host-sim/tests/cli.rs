@@ -1,5 +1,11 @@
 //! The `ringtire` binary's contract: JSON on stdout only with `--json`, and a clear one-line
 //! error naming the file and field (or option), with a non-zero exit, for every bad input.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)] // test code: a failed expectation is a test failure
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -43,7 +49,10 @@ impl Drop for Temp {
 /// Asserts a clean failure: non-zero exit, no panic, and every `needle` in the message.
 fn fails_with(o: &Output, needles: &[&str]) {
     let e = stderr(o);
-    assert!(!o.status.success(), "expected failure, got success; stderr:\n{e}");
+    assert!(
+        !o.status.success(),
+        "expected failure, got success; stderr:\n{e}"
+    );
     assert!(!e.contains("panicked"), "panic in:\n{e}");
     assert!(!e.contains("RUST_BACKTRACE"), "backtrace hint in:\n{e}");
     for n in needles {
@@ -70,9 +79,18 @@ c_t = "78681 (rad/s)^2"
 
 #[test]
 fn fit_json_has_the_documented_keys_and_nothing_else_on_stdout() {
-    let o = ringtire(&["fit", "../data/modes/p235-70r17-exp.toml", "--max-wave-number", "4", "--bending", "zero", "--json"]);
+    let o = ringtire(&[
+        "fit",
+        "../data/modes/p235-70r17-exp.toml",
+        "--max-wave-number",
+        "4",
+        "--bending",
+        "zero",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
     for k in ["c_b", "c_i", "c_r", "c_t", "rms_error_hz"] {
         assert!(v[k].is_number(), "{k}: {v}");
     }
@@ -80,9 +98,14 @@ fn fit_json_has_the_documented_keys_and_nothing_else_on_stdout() {
     assert!((v["c_i"].as_f64().unwrap_or(0.0) - 29_089.0).abs() <= 1.0);
     let p = v["predicted_hz"].as_array().expect("predicted_hz list");
     assert_eq!(p.len(), 5);
-    assert!(p.iter().all(|e| e["wave_number"].is_u64() && e["frequency_hz"].is_number()));
+    assert!(
+        p.iter()
+            .all(|e| e["wave_number"].is_u64() && e["frequency_hz"].is_number())
+    );
     // The other formulation's RMS is reported too (ring-model.md: about 0.58 Hz).
-    let c = v["other_formulation"]["rms_error_hz"].as_f64().expect("other RMS");
+    let c = v["other_formulation"]["rms_error_hz"]
+        .as_f64()
+        .expect("other RMS");
     assert!((c - 0.58).abs() < 0.01, "{c}");
     // The human table went to stderr.
     assert!(stderr(&o).contains("RMS"));
@@ -132,7 +155,10 @@ fn plots_are_written_as_svg() {
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         let svg = std::fs::read_to_string(&p).expect("svg written");
         assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{name}");
-        assert!(svg.contains("(Hz)") || svg.contains("(mm)"), "{name}: axis label with unit");
+        assert!(
+            svg.contains("(Hz)") || svg.contains("(mm)"),
+            "{name}: axis label with unit"
+        );
     }
     let o = ringtire(&["modes", "--plot", "/tmp/x.png"]);
     fails_with(&o, &["--plot", "SVG"]);
@@ -141,13 +167,22 @@ fn plots_are_written_as_svg() {
 
 #[test]
 fn missing_file() {
-    fails_with(&ringtire(&["fit", "no/such/modes.toml"]), &["no/such/modes.toml", "cannot read"]);
-    fails_with(&ringtire(&["modes", "bundled:nope"]), &["bundled:nope", "bundled:"]);
+    fails_with(
+        &ringtire(&["fit", "no/such/modes.toml"]),
+        &["no/such/modes.toml", "cannot read"],
+    );
+    fails_with(
+        &ringtire(&["modes", "bundled:nope"]),
+        &["bundled:nope", "bundled:"],
+    );
 }
 
 #[test]
 fn bad_toml_names_file_and_line() {
-    let t = Temp::new("bad.toml", "[[mode]]\nwave_number = 0\nfrequency_hz = = 3\n");
+    let t = Temp::new(
+        "bad.toml",
+        "[[mode]]\nwave_number = 0\nfrequency_hz = = 3\n",
+    );
     fails_with(&ringtire(&["fit", t.path()]), &[t.path(), "line 3"]);
 }
 
@@ -159,27 +194,50 @@ fn missing_field_in_modes_file() {
 
 #[test]
 fn bad_mode_values_name_the_field() {
-    let neg = Temp::new("neg.toml", "[[mode]]\nwave_number = 0\nfrequency_hz = 40\n[[mode]]\nwave_number = 1\nfrequency_hz = -60\n");
-    fails_with(&ringtire(&["fit", neg.path()]), &["mode[1].frequency_hz", "> 0"]);
-    let dup = Temp::new("dup.toml", "[[mode]]\nwave_number = 2\nfrequency_hz = 80\n[[mode]]\nwave_number = 2\nfrequency_hz = 81\n");
-    fails_with(&ringtire(&["fit", dup.path()]), &["wave_number", "more than once"]);
+    let neg = Temp::new(
+        "neg.toml",
+        "[[mode]]\nwave_number = 0\nfrequency_hz = 40\n[[mode]]\nwave_number = 1\nfrequency_hz = -60\n",
+    );
+    fails_with(
+        &ringtire(&["fit", neg.path()]),
+        &["mode[1].frequency_hz", "> 0"],
+    );
+    let dup = Temp::new(
+        "dup.toml",
+        "[[mode]]\nwave_number = 2\nfrequency_hz = 80\n[[mode]]\nwave_number = 2\nfrequency_hz = 81\n",
+    );
+    fails_with(
+        &ringtire(&["fit", dup.path()]),
+        &["wave_number", "more than once"],
+    );
     let wn = Temp::new("wn.toml", "[[mode]]\nwave_number = -1\nfrequency_hz = 80\n");
     fails_with(&ringtire(&["fit", wn.path()]), &["mode[0].wave_number"]);
-    let damp = Temp::new("damp.toml", "[[mode]]\nwave_number = 1\nfrequency_hz = 80\ndamping_ratio = 3\n");
+    let damp = Temp::new(
+        "damp.toml",
+        "[[mode]]\nwave_number = 1\nfrequency_hz = 80\ndamping_ratio = 3\n",
+    );
     fails_with(&ringtire(&["fit", damp.path()]), &["mode[0].damping_ratio"]);
 }
 
 #[test]
 fn too_few_modes_and_singular_systems() {
     fails_with(
-        &ringtire(&["fit", "../data/modes/p235-70r17-exp.toml", "--max-wave-number", "1"]),
+        &ringtire(&[
+            "fit",
+            "../data/modes/p235-70r17-exp.toml",
+            "--max-wave-number",
+            "1",
+        ]),
         &["2 modes selected", "4 coefficients"],
     );
     let t = Temp::new(
         "singular.toml",
         "[[mode]]\nwave_number = 4000000000\nfrequency_hz = 1e6\n[[mode]]\nwave_number = 4000000001\nfrequency_hz = 1e6\n[[mode]]\nwave_number = 4000000002\nfrequency_hz = 1e6\n",
     );
-    fails_with(&ringtire(&["fit", t.path(), "--bending", "zero"]), &["singular"]);
+    fails_with(
+        &ringtire(&["fit", t.path(), "--bending", "zero"]),
+        &["singular"],
+    );
 }
 
 #[test]
@@ -200,15 +258,54 @@ fn unphysical_fit_is_reported_with_the_fit() {
 #[test]
 fn tire_file_errors_name_the_field() {
     let cases = [
-        ("belt.mass", GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75\""), "has no unit"),
-        ("belt.mass", GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75 stone\""), "unknown unit"),
-        ("belt.radius", GOOD_TIRE.replace("\"0.371 m\"", "\"-0.371 m\""), "> 0"),
-        ("inflation.pressure", GOOD_TIRE.replace("\"35 psi\"", "\"35 kg\""), "unknown unit"),
-        ("ring.c_r", GOOD_TIRE.replace("\"339062 (rad/s)^2\"", "\"-5 (rad/s)^2\""), "unphysical"),
-        ("ring.formulation", GOOD_TIRE.replace("\"paper\"", "\"fancy\""), "consistent"),
-        ("ring.c_t", GOOD_TIRE.replace("c_t = \"78681 (rad/s)^2\"", ""), "missing"),
-        ("ring", GOOD_TIRE.replace("[ring]", "[ring]\nidentify = { bending = \"zero\" }"), "not both"),
-        ("belt", GOOD_TIRE.replace("width = \"0.175 m\"", "width = \"0.175 m\"\ncolour = \"red\""), "colour"),
+        (
+            "belt.mass",
+            GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75\""),
+            "has no unit",
+        ),
+        (
+            "belt.mass",
+            GOOD_TIRE.replace("\"8.75 kg\"", "\"8.75 stone\""),
+            "unknown unit",
+        ),
+        (
+            "belt.radius",
+            GOOD_TIRE.replace("\"0.371 m\"", "\"-0.371 m\""),
+            "> 0",
+        ),
+        (
+            "inflation.pressure",
+            GOOD_TIRE.replace("\"35 psi\"", "\"35 kg\""),
+            "unknown unit",
+        ),
+        (
+            "ring.c_r",
+            GOOD_TIRE.replace("\"339062 (rad/s)^2\"", "\"-5 (rad/s)^2\""),
+            "unphysical",
+        ),
+        (
+            "ring.formulation",
+            GOOD_TIRE.replace("\"paper\"", "\"fancy\""),
+            "consistent",
+        ),
+        (
+            "ring.c_t",
+            GOOD_TIRE.replace("c_t = \"78681 (rad/s)^2\"", ""),
+            "missing",
+        ),
+        (
+            "ring",
+            GOOD_TIRE.replace("[ring]", "[ring]\nidentify = { bending = \"zero\" }"),
+            "not both",
+        ),
+        (
+            "belt",
+            GOOD_TIRE.replace(
+                "width = \"0.175 m\"",
+                "width = \"0.175 m\"\ncolour = \"red\"",
+            ),
+            "colour",
+        ),
     ];
     for (field, text, needle) in cases {
         let t = Temp::new(&format!("tire-{}.toml", field.replace('.', "-")), &text);
@@ -221,23 +318,47 @@ fn tire_file_errors_name_the_field() {
 #[test]
 fn dispersion_past_the_critical_speed_is_an_error() {
     // n = 2 of the default tire: critical spin = f2 * 5/3, about 143 Hz.
-    fails_with(&ringtire(&["dispersion", "--spin-hz", "200"]), &["critical speed"]);
-    fails_with(&ringtire(&["dispersion", "--spin-hz", "5", "--step", "0"]), &["--step"]);
+    fails_with(
+        &ringtire(&["dispersion", "--spin-hz", "200"]),
+        &["critical speed"],
+    );
+    fails_with(
+        &ringtire(&["dispersion", "--spin-hz", "5", "--step", "0"]),
+        &["--step"],
+    );
 }
 
 #[test]
 fn rigid_ring_errors() {
-    fails_with(&ringtire(&["rigid-ring", "--f1", "150", "--f2", "200"]), &["no positive footprint stiffness"]);
-    fails_with(&ringtire(&["rigid-ring", "--f1", "61", "--f2", "28"]), &["f1 < f2"]);
+    fails_with(
+        &ringtire(&["rigid-ring", "--f1", "150", "--f2", "200"]),
+        &["no positive footprint stiffness"],
+    );
+    fails_with(
+        &ringtire(&["rigid-ring", "--f1", "61", "--f2", "28"]),
+        &["f1 < f2"],
+    );
     fails_with(&ringtire(&["rigid-ring"]), &["--f1"]);
-    fails_with(&ringtire(&["rigid-ring", "--kfp", "1.5 furlong", "--iw", "1"]), &["--footprint-stiffness", "unknown unit"]);
-    fails_with(&ringtire(&["rigid-ring", "--kfp", "0", "--iw", "1"]), &["FootprintStiffness"]);
+    fails_with(
+        &ringtire(&["rigid-ring", "--kfp", "1.5 furlong", "--iw", "1"]),
+        &["--footprint-stiffness", "unknown unit"],
+    );
+    fails_with(
+        &ringtire(&["rigid-ring", "--kfp", "0", "--iw", "1"]),
+        &["FootprintStiffness"],
+    );
 }
 
 #[test]
 fn envelope_errors() {
     // gamma*h/pi = 2.2 mm of the deflection is taken up by the cleat: 1 mm leaves no footprint.
-    fails_with(&ringtire(&["envelope", "--deflections-mm", "1"]), &["--deflections-mm", "no footprint"]);
+    fails_with(
+        &ringtire(&["envelope", "--deflections-mm", "1"]),
+        &["--deflections-mm", "no footprint"],
+    );
     fails_with(&ringtire(&["envelope", "--gamma=-1"]), &["--gamma"]);
-    fails_with(&ringtire(&["envelope", "--cleat", "14 parsecs"]), &["--cleat", "unknown unit"]);
+    fails_with(
+        &ringtire(&["envelope", "--cleat", "14 parsecs"]),
+        &["--cleat", "unknown unit"],
+    );
 }

@@ -124,12 +124,19 @@ pub fn run(args: &DispersionArgs) -> Result<()> {
         plot::line_chart(
             path,
             &Chart {
-                title: format!("Dispersion, {} at {} Hz spin (Fig. 7)", tire.name, args.spin_hz),
+                title: format!(
+                    "Dispersion, {} at {} Hz spin (Fig. 7)",
+                    tire.name, args.spin_hz
+                ),
                 x_label: "circumferential wave number n".into(),
                 y_label: "frequency (Hz)".into(),
                 series: vec![
                     Series::new("non-rolling, +/- Eq. 3", s_np.clone(), Style::Line),
-                    Series::new("", s_np.iter().map(|&(n, f)| (n, -f)).collect(), Style::Line),
+                    Series::new(
+                        "",
+                        s_np.iter().map(|&(n, f)| (n, -f)).collect(),
+                        Style::Line,
+                    ),
                     Series::new("fixed frame +, Eq. 8", s_fp, Style::Line),
                     Series::new("fixed frame -, Eq. 8", s_fm, Style::Line),
                     Series::new("body-fixed +, Eq. 2", s_bp, Style::Dashed),

@@ -29,25 +29,33 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
             )
         })?,
     };
-    let h = units::parse_or_si(&args.cleat, Dimension::Length).map_err(|e| Error::option("--cleat", e))?;
+    let h = units::parse_or_si(&args.cleat, Dimension::Length)
+        .map_err(|e| Error::option("--cleat", e))?;
     // kr = kR * b: bedding stiffness per unit area times belt width (Eq. 4c).
     let kr = match &args.kr {
-        Some(t) => units::parse_or_si(t, Dimension::StiffnessPerLength).map_err(|e| Error::option("--kr", e))?,
-        None => tire.belt.to_physical(tire.ring.coefficients()).radial_stiffness * tire.belt.width,
+        Some(t) => units::parse_or_si(t, Dimension::StiffnessPerLength)
+            .map_err(|e| Error::option("--kr", e))?,
+        None => {
+            tire.belt
+                .to_physical(tire.ring.coefficients())
+                .radial_stiffness
+                * tire.belt.width
+        }
     };
-    let model = EnvelopeModel::new(r0, h, args.gamma, kr, args.line_element.into()).map_err(|e| {
-        let opt = match e {
-            ringtire::envelope::EnvelopeError::BadParameter(f, _) => match f {
-                ringtire::envelope::EnvelopeField::UnloadedRadius => "--unloaded-radius",
-                ringtire::envelope::EnvelopeField::CleatSize => "--cleat",
-                ringtire::envelope::EnvelopeField::EnvelopmentFactor => "--gamma",
-                ringtire::envelope::EnvelopeField::RadialStiffness => "--kr",
-                ringtire::envelope::EnvelopeField::LoadedRadius => "--deflections-mm",
-            },
-            ringtire::envelope::EnvelopeError::NoContact { .. } => "--deflections-mm",
-        };
-        Error::option(opt, e)
-    })?;
+    let model =
+        EnvelopeModel::new(r0, h, args.gamma, kr, args.line_element.into()).map_err(|e| {
+            let opt = match e {
+                ringtire::envelope::EnvelopeError::BadParameter(f, _) => match f {
+                    ringtire::envelope::EnvelopeField::UnloadedRadius => "--unloaded-radius",
+                    ringtire::envelope::EnvelopeField::CleatSize => "--cleat",
+                    ringtire::envelope::EnvelopeField::EnvelopmentFactor => "--gamma",
+                    ringtire::envelope::EnvelopeField::RadialStiffness => "--kr",
+                    ringtire::envelope::EnvelopeField::LoadedRadius => "--deflections-mm",
+                },
+                ringtire::envelope::EnvelopeError::NoContact { .. } => "--deflections-mm",
+            };
+            Error::option(opt, e)
+        })?;
     out.human(&format!(
         "Simple enveloping model (Eqs. 16-19): R0 = {r0} m, cleat h = {} mm, gamma = {}, kr = {} N/m^2, line element {:?}\n\
          Normalised cleat-centre force = Fz(cleat)/Fz(flat) at the same loaded radius (displacement control).",
@@ -68,10 +76,15 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
     let mut rows = Vec::new();
     for &d in &args.deflections_mm {
         if !(d.is_finite() && d > 0.0) {
-            return Err(Error::option("--deflections-mm", format!("{d} must be > 0")));
+            return Err(Error::option(
+                "--deflections-mm",
+                format!("{d} must be > 0"),
+            ));
         }
         let rl = r0 - d * 1e-3;
-        let with = model.evaluate(rl).map_err(|e| Error::option("--deflections-mm", e))?;
+        let with = model
+            .evaluate(rl)
+            .map_err(|e| Error::option("--deflections-mm", e))?;
         let flat = model
             .with_cleat(0.0)
             .evaluate(rl)
@@ -129,7 +142,11 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
         plot::line_chart(
             path,
             &Chart {
-                title: format!("Normalised cleat-centre force, {} mm cleat, gamma = {} (Fig. 12)", h * 1e3, args.gamma),
+                title: format!(
+                    "Normalised cleat-centre force, {} mm cleat, gamma = {} (Fig. 12)",
+                    h * 1e3,
+                    args.gamma
+                ),
                 x_label: "loaded radius RL (mm)".into(),
                 y_label: "Fz(cleat) / Fz(flat) (-)".into(),
                 series: vec![

@@ -83,10 +83,10 @@ pub fn pair_json(set: &ModeSet, pair: &FitPair) -> Value {
         Some(f) => fit_json(set, f),
         None => json!({}),
     };
-    if let (Err(e), Some(obj)) = (&pair.primary, v.as_object_mut()) {
-        if let Some(err) = error_json(e).as_object() {
-            obj.extend(err.clone());
-        }
+    if let (Err(e), Some(obj)) = (&pair.primary, v.as_object_mut())
+        && let Some(err) = error_json(e).as_object()
+    {
+        obj.extend(err.clone());
     }
     let other = match fit_of(&pair.other) {
         Some(f) => {
@@ -134,15 +134,27 @@ pub fn pair_text(data: &ModalData, pair: &FitPair) -> String {
                 t.row(vec!["cB as fitted".into(), thousands(fit.fitted_c_b)]);
             }
             s.push_str(&t.render());
-            let mut m = Table::new(&["n", "mode", "measured Hz", "predicted Hz", "residual Hz", "in fit"]);
+            let mut m = Table::new(&[
+                "n",
+                "mode",
+                "measured Hz",
+                "predicted Hz",
+                "residual Hz",
+                "in fit",
+            ]);
             for (r, rec) in set.residuals(fit).zip(&data.modes) {
                 m.row(vec![
                     r.wave_number.to_string(),
                     rec.label.clone().unwrap_or_else(|| {
-                        if r.wave_number == 0 { "torsion".into() } else { format!("belt n = {}", r.wave_number) }
+                        if r.wave_number == 0 {
+                            "torsion".into()
+                        } else {
+                            format!("belt n = {}", r.wave_number)
+                        }
                     }),
                     format!("{:.1}", r.measured_hz),
-                    r.predicted_hz.map_or("(w^2 < 0)".into(), |p| format!("{p:.2}")),
+                    r.predicted_hz
+                        .map_or("(w^2 < 0)".into(), |p| format!("{p:.2}")),
                     r.residual_hz().map_or("-".into(), |e| format!("{e:+.2}")),
                     if r.used { "yes" } else { "no" }.into(),
                 ]);
@@ -157,7 +169,11 @@ pub fn pair_text(data: &ModalData, pair: &FitPair) -> String {
         }
     }
     s.push('\n');
-    let mut r = Table::new(&["formulation", "RMS error, modes used (Hz)", "RMS error, all modes (Hz)"]);
+    let mut r = Table::new(&[
+        "formulation",
+        "RMS error, modes used (Hz)",
+        "RMS error, all modes (Hz)",
+    ]);
     for res in [&pair.primary, &pair.other] {
         if let Some(f) = fit_of(res) {
             r.row(vec![

@@ -73,7 +73,11 @@ pub fn run(args: &ModesArgs) -> Result<()> {
             .find(|m| m.wave_number == n)
             .map(|m| m.frequency_hz);
         t.row(vec![
-            if n == 0 { "0 (torsion)".into() } else { n.to_string() },
+            if n == 0 {
+                "0 (torsion)".into()
+            } else {
+                n.to_string()
+            },
             format!("{f:.2}"),
             measured.map_or("-".into(), |m| format!("{m:.1}")),
             format!("{:.2}", c.bending_hz),
@@ -98,21 +102,48 @@ pub fn run(args: &ModesArgs) -> Result<()> {
 
     let phys = tire.belt.to_physical(ring.coefficients());
     let mut p = Table::new(&["quantity", "value", "unit"]);
-    p.row(vec!["belt bending stiffness EI (Eq. 4a)".into(), sig(phys.bending_stiffness, 4), "N m^2".into()]);
-    p.row(vec!["belt tension TI (Eq. 4b)".into(), sig(phys.tension, 4), "N".into()]);
-    p.row(vec!["radial bedding stiffness kR (Eq. 4c)".into(), sig(phys.radial_stiffness, 4), "N/m^3".into()]);
-    p.row(vec!["tangential bedding stiffness kT (Eq. 4d)".into(), sig(phys.tangential_stiffness, 4), "N/m^3".into()]);
+    p.row(vec![
+        "belt bending stiffness EI (Eq. 4a)".into(),
+        sig(phys.bending_stiffness, 4),
+        "N m^2".into(),
+    ]);
+    p.row(vec![
+        "belt tension TI (Eq. 4b)".into(),
+        sig(phys.tension, 4),
+        "N".into(),
+    ]);
+    p.row(vec![
+        "radial bedding stiffness kR (Eq. 4c)".into(),
+        sig(phys.radial_stiffness, 4),
+        "N/m^3".into(),
+    ]);
+    p.row(vec![
+        "tangential bedding stiffness kT (Eq. 4d)".into(),
+        sig(phys.tangential_stiffness, 4),
+        "N/m^3".into(),
+    ]);
     let mut hoop = Value::Null;
     let mut ci_hoop = Value::Null;
     if let Some(pr) = tire.pressure {
         let th = tire.belt.hoop_tension(pr).unwrap_or(f64::NAN);
         let ci = tire.belt.hoop_inflation_coefficient(pr).unwrap_or(f64::NAN);
-        p.row(vec![format!("hoop tension p*R*b at {:.1} kPa (Eq. 14)", pr / 1e3), sig(th, 4), "N".into()]);
-        p.row(vec!["hoop estimate of cI (Eq. 15)".into(), thousands(ci), "(rad/s)^2".into()]);
+        p.row(vec![
+            format!("hoop tension p*R*b at {:.1} kPa (Eq. 14)", pr / 1e3),
+            sig(th, 4),
+            "N".into(),
+        ]);
+        p.row(vec![
+            "hoop estimate of cI (Eq. 15)".into(),
+            thousands(ci),
+            "(rad/s)^2".into(),
+        ]);
         hoop = json!(th);
         ci_hoop = json!(ci);
     }
-    out.human(&format!("\nPhysical quantities (belt {} kg, R = {} m, b = {} m)", tire.belt.mass, tire.belt.radius, tire.belt.width));
+    out.human(&format!(
+        "\nPhysical quantities (belt {} kg, R = {} m, b = {} m)",
+        tire.belt.mass, tire.belt.radius, tire.belt.width
+    ));
     out.human(&p.render());
 
     let c = ring.coefficients();
@@ -151,11 +182,17 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         if c.c_b != 0.0 {
             components.insert(0, ("bending (Hz)".to_owned(), comp(0)));
         }
-        components.push(("f_n, Eq. 3 (Hz)".to_owned(), ns.iter().map(|&n| ring.mode_frequency_hz(n)).collect()));
+        components.push((
+            "f_n, Eq. 3 (Hz)".to_owned(),
+            ns.iter().map(|&n| ring.mode_frequency_hz(n)).collect(),
+        ));
         plot::bar_chart(
             path,
             &BarChart {
-                title: format!("Stiffness contributions to the ring modes (Fig. 6), {}", tire.name),
+                title: format!(
+                    "Stiffness contributions to the ring modes (Fig. 6), {}",
+                    tire.name
+                ),
                 x_label: "circumferential wave number n".into(),
                 y_label: "contribution (Hz)".into(),
                 categories: ns.iter().map(ToString::to_string).collect(),

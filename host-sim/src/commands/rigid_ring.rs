@@ -75,7 +75,11 @@ pub fn run(args: &RigidRingArgs) -> Result<()> {
             let f1 = quantity("--f1", f1, Dimension::Frequency)?;
             let f2 = quantity("--f2", f2, Dimension::Frequency)?;
             let r = rigid_ring::identify(tire.belt.mass, tire.belt.radius, c.c_r, c.c_t, f1, f2)
-                .map_err(|e| Error::Model(format!("rigid-ring inverse (f1 = {f1} Hz, f2 = {f2} Hz): {e}")))?;
+                .map_err(|e| {
+                    Error::Model(format!(
+                        "rigid-ring inverse (f1 = {f1} Hz, f2 = {f2} Hz): {e}"
+                    ))
+                })?;
             (r, "inverse")
         }
         _ => {

@@ -17,36 +17,123 @@ use serde_json::{Value, json};
 /// One row of Table 2 as printed: label, bundled modal file, max wave number, bending, and
 /// `[cB, cI, cR, cT]` in (rad/s)².
 pub const TABLE2: [(&str, &str, u32, Bending, [f64; 4]); 5] = [
-    ("4 exp. modes", "bundled:modes/p235-70r17-exp", 3, Bending::Fit, [-1_353.0, 46_518.0, 312_609.0, 83_174.0]),
-    ("4 exp. modes, cB = 0", "bundled:modes/p235-70r17-exp", 2, Bending::Zero, [0.0, 41_107.0, 312_609.0, 83_174.0]),
-    ("5 exp. modes", "bundled:modes/p235-70r17-exp", 4, Bending::Fit, [-511.0, 38_200.0, 319_787.0, 82_163.0]),
-    ("5 exp. modes, cB = 0", "bundled:modes/p235-70r17-exp", 4, Bending::Zero, [0.0, 29_089.0, 339_062.0, 78_681.0]),
-    ("9 FE modes, cB = 0", "bundled:modes/p235-70r17-fe", 8, Bending::Zero, [0.0, 22_722.0, 406_329.0, 67_089.0]),
+    (
+        "4 exp. modes",
+        "bundled:modes/p235-70r17-exp",
+        3,
+        Bending::Fit,
+        [-1_353.0, 46_518.0, 312_609.0, 83_174.0],
+    ),
+    (
+        "4 exp. modes, cB = 0",
+        "bundled:modes/p235-70r17-exp",
+        2,
+        Bending::Zero,
+        [0.0, 41_107.0, 312_609.0, 83_174.0],
+    ),
+    (
+        "5 exp. modes",
+        "bundled:modes/p235-70r17-exp",
+        4,
+        Bending::Fit,
+        [-511.0, 38_200.0, 319_787.0, 82_163.0],
+    ),
+    (
+        "5 exp. modes, cB = 0",
+        "bundled:modes/p235-70r17-exp",
+        4,
+        Bending::Zero,
+        [0.0, 29_089.0, 339_062.0, 78_681.0],
+    ),
+    (
+        "9 FE modes, cB = 0",
+        "bundled:modes/p235-70r17-fe",
+        8,
+        Bending::Zero,
+        [0.0, 22_722.0, 406_329.0, 67_089.0],
+    ),
 ];
 
 /// Table 4 as printed: bundled tire file, belt tension TI [N], hoop tension [N], kR and kT
 /// [N/m³], and whether the printed hoop tension corresponds to the file's pressure (row 2's
 /// does not; see `data/README.md`).
 pub const TABLE4: [(&str, f64, f64, f64, f64, bool); 3] = [
-    ("bundled:tires/p235-70r17-240kpa", 15_030.0, 15_670.0, 7.27e6, 1.69e6, true),
-    ("bundled:tires/p235-70r17-260kpa", 16_090.0, 16_980.0, 7.67e6, 1.74e6, false),
-    ("bundled:tires/p175-70r14-240kpa", 8_760.0, 8_940.0, 9.35e6, 2.78e6, true),
+    (
+        "bundled:tires/p235-70r17-240kpa",
+        15_030.0,
+        15_670.0,
+        7.27e6,
+        1.69e6,
+        true,
+    ),
+    (
+        "bundled:tires/p235-70r17-260kpa",
+        16_090.0,
+        16_980.0,
+        7.67e6,
+        1.74e6,
+        false,
+    ),
+    (
+        "bundled:tires/p175-70r14-240kpa",
+        8_760.0,
+        8_940.0,
+        9.35e6,
+        2.78e6,
+        true,
+    ),
 ];
 
 /// ring-model.md's RMS errors (Hz) of paper and consistent fits: data, bending, paper, consistent.
 pub const FORMULATION_RMS: [(&str, &str, u32, Bending, f64, f64); 4] = [
-    ("5 exp. modes, without cB", "bundled:modes/p235-70r17-exp", 4, Bending::Zero, 1.18, 0.58),
-    ("9 FE modes, without cB", "bundled:modes/p235-70r17-fe", 8, Bending::Zero, 3.83, 3.39),
-    ("5 exp. modes, with cB", "bundled:modes/p235-70r17-exp", 4, Bending::Fit, 0.35, 0.12),
-    ("9 FE modes, with cB", "bundled:modes/p235-70r17-fe", 8, Bending::Fit, 0.96, 0.39),
+    (
+        "5 exp. modes, without cB",
+        "bundled:modes/p235-70r17-exp",
+        4,
+        Bending::Zero,
+        1.18,
+        0.58,
+    ),
+    (
+        "9 FE modes, without cB",
+        "bundled:modes/p235-70r17-fe",
+        8,
+        Bending::Zero,
+        3.83,
+        3.39,
+    ),
+    (
+        "5 exp. modes, with cB",
+        "bundled:modes/p235-70r17-exp",
+        4,
+        Bending::Fit,
+        0.35,
+        0.12,
+    ),
+    (
+        "9 FE modes, with cB",
+        "bundled:modes/p235-70r17-fe",
+        8,
+        Bending::Fit,
+        0.96,
+        0.39,
+    ),
 ];
 
 /// The four options without cB of the paper's Fig. 3, all judged on the five measured modes.
 const NO_CB_OPTIONS: [(&str, u32, Bending); 4] = [
     ("4 exp. modes, cB = 0 before the fit", 2, Bending::Zero),
-    ("4 exp. modes, cB -> 0 after the fit", 3, Bending::ZeroAfterFit),
+    (
+        "4 exp. modes, cB -> 0 after the fit",
+        3,
+        Bending::ZeroAfterFit,
+    ),
     ("5 exp. modes, cB = 0 before the fit", 4, Bending::Zero),
-    ("5 exp. modes, cB -> 0 after the fit", 4, Bending::ZeroAfterFit),
+    (
+        "5 exp. modes, cB -> 0 after the fit",
+        4,
+        Bending::ZeroAfterFit,
+    ),
 ];
 
 fn opts(formulation: Formulation, max: u32, bending: Bending) -> FitOptions {
@@ -77,7 +164,16 @@ pub fn run(args: &TablesArgs) -> Result<()> {
 
     // Table 2.
     out.human("Table 2 - ring coefficients from the P235/70R17 modes of Table 1, (rad/s)^2, paper formulation\n(each cell: computed / printed; check: within 1 of the printed integer)");
-    let mut t2 = Table::new(&["modes used", "max n", "bending", "cB", "cI", "cR", "cT", "check"]);
+    let mut t2 = Table::new(&[
+        "modes used",
+        "max n",
+        "bending",
+        "cB",
+        "cI",
+        "cR",
+        "cT",
+        "check",
+    ]);
     let mut t2_json = Vec::new();
     for (label, file, max, bending, printed) in TABLE2 {
         let data = ModalData::load(file)?;
@@ -91,14 +187,21 @@ pub fn run(args: &TablesArgs) -> Result<()> {
             failures.push(format!("Table 2 row {label:?}"));
         }
         let mut row = vec![label.to_owned(), max.to_string(), bending.name().to_owned()];
-        row.extend(c.iter().zip(printed).map(|(a, p)| format!("{} / {}", thousands(*a), thousands(p))));
+        row.extend(
+            c.iter()
+                .zip(printed)
+                .map(|(a, p)| format!("{} / {}", thousands(*a), thousands(p))),
+        );
         row.push(mark(ok));
         t2.row(row);
         let mut j = fit_json(data.mode_set(), &fit);
         if let Some(o) = j.as_object_mut() {
             o.insert("label".into(), json!(label));
             o.insert("file".into(), json!(file));
-            o.insert("printed".into(), json!({"c_b": printed[0], "c_i": printed[1], "c_r": printed[2], "c_t": printed[3]}));
+            o.insert(
+                "printed".into(),
+                json!({"c_b": printed[0], "c_i": printed[1], "c_r": printed[2], "c_t": printed[3]}),
+            );
             o.insert("matches_printed".into(), json!(ok));
         }
         t2_json.push(j);
@@ -149,7 +252,12 @@ pub fn run(args: &TablesArgs) -> Result<()> {
         if !ok {
             failures.push(format!("formulation RMS {label:?}"));
         }
-        t4f.row(vec![label.into(), format!("{p:.3} / {ref_p}"), format!("{c:.3} / {ref_c}"), mark(ok)]);
+        t4f.row(vec![
+            label.into(),
+            format!("{p:.3} / {ref_p}"),
+            format!("{c:.3} / {ref_c}"),
+            mark(ok),
+        ]);
         form_json.push(json!({"data": label, "rms_paper_hz": p, "rms_consistent_hz": c, "reference_paper_hz": ref_p, "reference_consistent_hz": ref_c, "matches_reference": ok}));
     }
     out.human(&t4f.render());
@@ -157,7 +265,15 @@ pub fn run(args: &TablesArgs) -> Result<()> {
 
     // Table 4.
     out.human("Table 4 - physical quantities from the Table 3 coefficients (Eq. 4, 14); computed / printed, check to 3 significant digits");
-    let mut t4 = Table::new(&["tire", "pressure", "TI (N)", "T_hoop (N)", "kR (N/m^3)", "kT (N/m^3)", "check"]);
+    let mut t4 = Table::new(&[
+        "tire",
+        "pressure",
+        "TI (N)",
+        "T_hoop (N)",
+        "kR (N/m^3)",
+        "kT (N/m^3)",
+        "check",
+    ]);
     let mut t4_json = Vec::new();
     for (file, ti, hoop, kr, kt, hoop_checked) in TABLE4 {
         let tire = TireFile::load(file)?;
@@ -165,7 +281,9 @@ pub fn run(args: &TablesArgs) -> Result<()> {
         let p = tire.pressure.unwrap_or(f64::NAN);
         let th = tire.belt.hoop_tension(p).unwrap_or(f64::NAN);
         let same = |a: f64, b: f64| (round_sig(a, 3) - round_sig(b, 3)).abs() <= 1e-9 * b.abs();
-        let ok_core = same(phys.tension, ti) && same(phys.radial_stiffness, kr) && same(phys.tangential_stiffness, kt);
+        let ok_core = same(phys.tension, ti)
+            && same(phys.radial_stiffness, kr)
+            && same(phys.tangential_stiffness, kt);
         let ok_hoop = !hoop_checked || same(th, hoop);
         let ok = ok_core && ok_hoop;
         if !ok {
@@ -175,7 +293,12 @@ pub fn run(args: &TablesArgs) -> Result<()> {
             tire.name.clone(),
             format!("{:.1} kPa", p / 1e3),
             format!("{} / {}", sig(phys.tension, 4), thousands(ti)),
-            format!("{} / {}{}", sig(th, 4), thousands(hoop), if hoop_checked { "" } else { " (not checked)" }),
+            format!(
+                "{} / {}{}",
+                sig(th, 4),
+                thousands(hoop),
+                if hoop_checked { "" } else { " (not checked)" }
+            ),
             format!("{} / {}", sig(phys.radial_stiffness, 3), sig(kr, 3)),
             format!("{} / {}", sig(phys.tangential_stiffness, 3), sig(kt, 3)),
             mark(ok),
@@ -204,6 +327,9 @@ pub fn run(args: &TablesArgs) -> Result<()> {
         out.human("All checks pass.");
         Ok(())
     } else {
-        Err(Error::Rejected(format!("checks failed: {}", failures.join(", "))))
+        Err(Error::Rejected(format!(
+            "checks failed: {}",
+            failures.join(", ")
+        )))
     }
 }
