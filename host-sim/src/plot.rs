@@ -236,20 +236,22 @@ pub fn bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
         root.fill(&WHITE).map_err(draw_err)?;
         let ncat = chart.categories.len().max(1);
         let ncomp = chart.components.len().max(1);
-        let ymax = chart
-            .components
-            .iter()
-            .flat_map(|(_, v)| v.iter().copied())
-            .filter(|v| v.is_finite())
-            .fold(0.0_f64, f64::max)
-            * 1.15;
-        let ymax = if ymax > 0.0 { ymax } else { 1.0 };
+        let values = || {
+            chart
+                .components
+                .iter()
+                .flat_map(|(_, v)| v.iter().copied())
+                .filter(|v| v.is_finite())
+        };
+        let ymax = values().fold(0.0_f64, f64::max) * 1.15;
+        let ymin = values().fold(0.0_f64, f64::min) * 1.15;
+        let ymax = if ymax > ymin { ymax } else { ymin + 1.0 };
         let mut c = ChartBuilder::on(&root)
             .caption(&chart.title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(72)
-            .build_cartesian_2d(0.0..ncat as f64, 0.0..ymax)
+            .build_cartesian_2d(0.0..ncat as f64, ymin..ymax)
             .map_err(draw_err)?;
         let cats = chart.categories.clone();
         c.configure_mesh()

@@ -43,9 +43,6 @@ pub fn run(args: &RigidRingArgs) -> Result<()> {
     let out = Out {
         json: args.common.json,
     };
-    if args.common.plot.is_some() {
-        out.warn("rigid-ring has no figure; --plot is ignored");
-    }
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
     let c = tire.ring.coefficients();
     out.human(&format!(
@@ -96,6 +93,32 @@ pub fn run(args: &RigidRingArgs) -> Result<()> {
         out.human("Identified from the two lowest loaded fore/aft frequencies:");
     }
     out.human(&modes_text(&ring, &m));
+    if let Some(path) = &args.common.plot {
+        let r = ring.belt_radius;
+        let comp =
+            |k: usize, scale: f64| m.shapes.iter().map(|s| s[k] * scale).collect::<Vec<f64>>();
+        crate::plot::bar_chart(
+            path,
+            &crate::plot::BarChart {
+                title: format!(
+                    "Rigid belt in ground contact, mode shapes (Fig. 16), {}",
+                    tire.name
+                ),
+                x_label: "mode".into(),
+                y_label: "displacement at the belt radius (-)".into(),
+                categories: m
+                    .frequencies_hz
+                    .iter()
+                    .map(|f| format!("{f:.1} Hz"))
+                    .collect(),
+                components: vec![
+                    ("wheel rotation thetaW*R".into(), comp(0, r)),
+                    ("belt rotation thetaB*R".into(), comp(1, r)),
+                    ("belt fore/aft x".into(), comp(2, 1.0)),
+                ],
+            },
+        )?;
+    }
     out.json(&json!({
         "tire": tire.name,
         "direction": direction,

@@ -157,9 +157,6 @@ pub fn run(args: &TablesArgs) -> Result<()> {
     let out = Out {
         json: args.common.json,
     };
-    if args.common.plot.is_some() {
-        out.warn("tables has no figure; --plot is ignored");
-    }
     let mut failures = Vec::new();
 
     // Table 2.
@@ -314,6 +311,9 @@ pub fn run(args: &TablesArgs) -> Result<()> {
     out.human(&t4.render());
     out.human("Row 2's printed hoop tension (16,980 N) is row 1 scaled by 260/240 and matches no round pressure; it is shown, not checked.");
 
+    if let Some(path) = &args.common.plot {
+        plot_fig3(path, &exp)?;
+    }
     let doc: Value = json!({
         "table2": t2_json,
         "no_cb_options": nocb_json,
@@ -332,4 +332,58 @@ pub fn run(args: &TablesArgs) -> Result<()> {
             failures.join(", ")
         )))
     }
+}
+
+/// Fig. 3: the five measured modes against the ring model fitted with four or five modes,
+/// with cB fitted, zero before, or zero after the fit (paper formulation).
+fn plot_fig3(path: &std::path::Path, exp: &ModalData) -> Result<()> {
+    use crate::plot::{Chart, Series, Style};
+    let mut series = vec![Series::new(
+        "measured (Table 1)",
+        exp.modes
+            .iter()
+            .map(|m| (f64::from(m.wave_number), m.frequency_hz))
+            .collect(),
+        Style::Markers,
+    )];
+    let options = [
+        ("4 modes, cB fitted", 3, Bending::Fit),
+        ("5 modes, cB fitted", 4, Bending::Fit),
+        ("4 modes, cB = 0 before", 2, Bending::Zero),
+        ("5 modes, cB = 0 before", 4, Bending::Zero),
+        ("4 modes, cB -> 0 after", 3, Bending::ZeroAfterFit),
+        ("5 modes, cB -> 0 after", 4, Bending::ZeroAfterFit),
+    ];
+    for (label, max, bending) in options {
+        let Ok(fit) = exp.mode_set().fit(opts(Formulation::Paper, max, bending)) else {
+            continue;
+        };
+        // A negative fitted cB is evaluated as fitted, from the coefficients directly.
+        let pts = (0..=8u32)
+            .filter_map(|n| {
+                let w2 = fit
+                    .coefficients
+                    .omega_sq(Formulation::Paper.mode_factors(n));
+                (w2 > 0.0).then(|| (f64::from(n), ringtire::rad_s_to_hz(w2.sqrt())))
+            })
+            .collect();
+        series.push(Series::new(
+            format!("{label}, RMS {:.2} Hz", fit.rms_error_all_hz),
+            pts,
+            if bending == Bending::Fit {
+                Style::LineMarkers
+            } else {
+                Style::Dashed
+            },
+        ));
+    }
+    crate::plot::line_chart(
+        path,
+        &Chart {
+            title: "Ring model fitted to the P235/70R17 modes (Fig. 3), paper formulation".into(),
+            x_label: "circumferential wave number n (0: torsion)".into(),
+            y_label: "frequency (Hz)".into(),
+            series,
+        },
+    )
 }
