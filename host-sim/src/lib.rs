@@ -9,5 +9,6 @@ pub mod error;
 pub mod modal_file;
 pub mod output;
 pub mod plot;
+pub mod signal;
 pub mod tire_file;
 pub mod units;

@@ -1,0 +1,1 @@
+//! Signal processing for the rigs: spectra, peaks, band-pass filters, orbits.
