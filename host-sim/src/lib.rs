@@ -6,6 +6,7 @@ pub mod bundled;
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod full;
 pub mod modal_file;
 pub mod output;
 pub mod plot;

@@ -56,6 +56,86 @@ struct RawTire {
     mode: Vec<RawMode>,
     #[serde(default)]
     assumptions: toml::Table,
+    tread: Option<RawTread>,
+    friction: Option<RawFriction>,
+    wheel: Option<RawWheel>,
+    sidewall: Option<RawSidewall>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTread {
+    thickness: Option<String>,
+    width: Option<String>,
+    radial_stiffness: Option<String>,
+    shear_stiffness: Option<String>,
+    radial_damping: Option<String>,
+    shear_damping: Option<String>,
+    elements_per_segment: Option<u32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFriction {
+    static_coefficient: Option<f64>,
+    sliding_coefficient: Option<f64>,
+    sliding_velocity: Option<String>,
+    reference_pressure: Option<String>,
+    pressure_exponent: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWheel {
+    inertia: Option<String>,
+    rim_radius: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSidewall {
+    radial_characteristic: Option<String>,
+    radial_progression: Option<f64>,
+}
+
+/// The full-model data of a tire file, converted to SI. Each field is `None` when the file
+/// does not give it; [`crate::full::FullParams::from_tire`] says which ones it needs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FullData {
+    /// `belt.extension_frequency`: breathing (n = 0 extensional) frequency of the belt, Hz.
+    pub extension_frequency: Option<f64>,
+    /// `tread.thickness`, m (default: unloaded radius minus belt radius).
+    pub tread_thickness: Option<f64>,
+    /// `tread.width`, contact width, m (default: belt width).
+    pub tread_width: Option<f64>,
+    /// `tread.radial_stiffness`, N/m³ per unit contact area.
+    pub tread_radial_stiffness: Option<f64>,
+    /// `tread.shear_stiffness`, N/m³ per unit contact area.
+    pub tread_shear_stiffness: Option<f64>,
+    /// `tread.radial_damping`, N·s/m³ per unit contact area.
+    pub tread_radial_damping: Option<f64>,
+    /// `tread.shear_damping`, N·s/m³ per unit contact area.
+    pub tread_shear_damping: Option<f64>,
+    /// `tread.elements_per_segment`.
+    pub tread_elements_per_segment: Option<u32>,
+    /// `friction.static_coefficient` (at the reference pressure, no sliding).
+    pub friction_static: Option<f64>,
+    /// `friction.sliding_coefficient` (at high sliding speed).
+    pub friction_sliding: Option<f64>,
+    /// `friction.sliding_velocity`: speed of the decay from static to sliding, m/s.
+    pub friction_sliding_velocity: Option<f64>,
+    /// `friction.reference_pressure`, Pa.
+    pub friction_reference_pressure: Option<f64>,
+    /// `friction.pressure_exponent`: mu ~ (p/p_ref)^-exponent.
+    pub friction_pressure_exponent: Option<f64>,
+    /// `wheel.inertia`, kg·m².
+    pub wheel_inertia: Option<f64>,
+    /// `wheel.rim_radius`, m.
+    pub rim_radius: Option<f64>,
+    /// `sidewall.radial_characteristic`: `"linear"` (default) or `"progressive"`.
+    pub sidewall_progressive: bool,
+    /// `sidewall.radial_progression`: the progressive term's factor.
+    pub sidewall_progression: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -71,6 +151,7 @@ struct RawBelt {
     mass: String,
     radius: String,
     width: String,
+    extension_frequency: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -135,6 +216,8 @@ pub struct TireFile {
     pub modes: Vec<ModeRecord>,
     /// `[assumptions]`: field path and reason.
     pub assumptions: Vec<(String, String)>,
+    /// The full-model tables (`[tread]`, `[friction]`, `[wheel]`, `[sidewall]`).
+    pub full: FullData,
 }
 
 fn quantity(file: &str, field: &str, text: &str, dim: Dimension) -> Result<f64> {
@@ -249,6 +332,7 @@ impl TireFile {
             .iter()
             .map(|(k, v)| (k.clone(), modal_file::display_value(v)))
             .collect();
+        let full = full_data(file, &raw)?;
         Ok(Self {
             file: file.to_owned(),
             name: raw.tire.name,
@@ -260,6 +344,7 @@ impl TireFile {
             origin,
             modes,
             assumptions,
+            full,
         })
     }
 
@@ -340,4 +425,77 @@ fn ring_coefficients(
             Ok((fit.coefficients, RingOrigin::Identified(fit)))
         }
     }
+}
+
+fn opt_positive(file: &str, field: &str, text: Option<&String>, dim: Dimension) -> Result<Option<f64>> {
+    text.map(|t| positive(file, field, t, dim)).transpose()
+}
+
+fn opt_non_negative(file: &str, field: &str, text: Option<&String>, dim: Dimension) -> Result<Option<f64>> {
+    text.map(|t| {
+        let v = quantity(file, field, t, dim)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(Error::field(file, field, format!("{t:?} must be >= 0")))
+        }
+    })
+    .transpose()
+}
+
+fn ratio_in(file: &str, field: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<Option<f64>> {
+    match v {
+        Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
+            Err(Error::field(file, field, format!("{x} must be in [{lo}, {hi}]")))
+        }
+        other => Ok(other),
+    }
+}
+
+fn full_data(file: &str, raw: &RawTire) -> Result<FullData> {
+    use Dimension as D;
+    let mut d = FullData {
+        extension_frequency: opt_positive(file, "belt.extension_frequency", raw.belt.extension_frequency.as_ref(), D::Frequency)?,
+        ..FullData::default()
+    };
+    if let Some(t) = &raw.tread {
+        d.tread_thickness = opt_positive(file, "tread.thickness", t.thickness.as_ref(), D::Length)?;
+        d.tread_width = opt_positive(file, "tread.width", t.width.as_ref(), D::Length)?;
+        d.tread_radial_stiffness = opt_positive(file, "tread.radial_stiffness", t.radial_stiffness.as_ref(), D::StiffnessPerArea)?;
+        d.tread_shear_stiffness = opt_positive(file, "tread.shear_stiffness", t.shear_stiffness.as_ref(), D::StiffnessPerArea)?;
+        d.tread_radial_damping = opt_non_negative(file, "tread.radial_damping", t.radial_damping.as_ref(), D::DampingPerArea)?;
+        d.tread_shear_damping = opt_non_negative(file, "tread.shear_damping", t.shear_damping.as_ref(), D::DampingPerArea)?;
+        if let Some(k) = t.elements_per_segment
+            && !(1..=16).contains(&k)
+        {
+            return Err(Error::field(file, "tread.elements_per_segment", format!("{k} must be in 1..=16")));
+        }
+        d.tread_elements_per_segment = t.elements_per_segment;
+    }
+    if let Some(f) = &raw.friction {
+        d.friction_static = ratio_in(file, "friction.static_coefficient", f.static_coefficient, 0.0, 5.0)?;
+        d.friction_sliding = ratio_in(file, "friction.sliding_coefficient", f.sliding_coefficient, 0.0, 5.0)?;
+        d.friction_sliding_velocity = opt_positive(file, "friction.sliding_velocity", f.sliding_velocity.as_ref(), D::Velocity)?;
+        d.friction_reference_pressure = opt_positive(file, "friction.reference_pressure", f.reference_pressure.as_ref(), D::Pressure)?;
+        d.friction_pressure_exponent = ratio_in(file, "friction.pressure_exponent", f.pressure_exponent, 0.0, 1.0)?;
+    }
+    if let Some(w) = &raw.wheel {
+        d.wheel_inertia = opt_positive(file, "wheel.inertia", w.inertia.as_ref(), D::Inertia)?;
+        d.rim_radius = opt_positive(file, "wheel.rim_radius", w.rim_radius.as_ref(), D::Length)?;
+    }
+    if let Some(s) = &raw.sidewall {
+        d.sidewall_progressive = match s.radial_characteristic.as_deref() {
+            None | Some("linear") => false,
+            Some("progressive") => true,
+            Some(other) => {
+                return Err(Error::field(
+                    file,
+                    "sidewall.radial_characteristic",
+                    format!("unknown characteristic {other:?}: use \"linear\" or \"progressive\""),
+                ));
+            }
+        };
+        d.sidewall_progression = ratio_in(file, "sidewall.radial_progression", s.radial_progression, 0.0, 100.0)?;
+    }
+    Ok(d)
 }

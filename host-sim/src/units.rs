@@ -28,6 +28,12 @@ pub enum Dimension {
     Inertia,
     /// N.
     Force,
+    /// N·s/m³, damping per unit contact area.
+    DampingPerArea,
+    /// m/s.
+    Velocity,
+    /// s.
+    Time,
     /// Dimensionless (ratios, `%`).
     Ratio,
 }
@@ -47,6 +53,9 @@ impl Dimension {
             Dimension::Stiffness => "N/m",
             Dimension::Inertia => "kg m^2",
             Dimension::Force => "N",
+            Dimension::DampingPerArea => "N s/m^3",
+            Dimension::Velocity => "m/s",
+            Dimension::Time => "s",
             Dimension::Ratio => "1",
         }
     }
@@ -72,6 +81,9 @@ impl Dimension {
             Dimension::Stiffness => &[("N/m", 1.0), ("kN/m", 1e3), ("MN/m", 1e6), ("N/mm", 1e3)],
             Dimension::Inertia => &[("kg m^2", 1.0), ("kg*m^2", 1.0), ("kg.m^2", 1.0)],
             Dimension::Force => &[("N", 1.0), ("kN", 1e3), ("lbf", 4.448_221_615_260_5)],
+            Dimension::DampingPerArea => &[("N s/m^3", 1.0), ("N*s/m^3", 1.0), ("kN s/m^3", 1e3)],
+            Dimension::Velocity => &[("m/s", 1.0), ("km/h", 1.0 / 3.6), ("mm/s", 1e-3)],
+            Dimension::Time => &[("s", 1.0), ("ms", 1e-3), ("us", 1e-6)],
             Dimension::Ratio => &[("", 1.0), ("%", 0.01)],
         }
     }

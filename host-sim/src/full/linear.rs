@@ -1,0 +1,192 @@
+//! Linearised eigenanalysis of the full model: fixed spindle, rim held, unloaded.
+//!
+//! The stiffness matrix `K = −∂F/∂x` and damping matrix `C = −∂F/∂v` of the node forces are
+//! built by central differences of the model's own force routine about the reference state,
+//! so they are exactly the linearisation of what the integrator steps. The undamped modes
+//! solve `K·φ = ω²·M·φ` (M diagonal, symmetric standard form); each mode's damping ratio is
+//! `φᵀCφ/(2ω·φᵀMφ)`. A mode's wave number is the dominant circumferential harmonic of its
+//! radial and tangential displacement; for each n ≥ 1 the lowest mode is the inextensible
+//! ring mode of Eq. 3, and at n = 0 the mode that is mostly tangential is the torsion mode.
+
+use super::model::{FullModel, State};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+/// Relative size of the finite-difference perturbation, times the belt radius.
+const FD_REL: f64 = 1e-7;
+
+/// What kind of ring mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModeKind {
+    /// Rigid belt rotation against the sidewall (n = 0, tangential).
+    Torsion,
+    /// Uniform breathing (n = 0, radial): the belt's extension.
+    Breathing,
+    /// The inextensible bending mode of wave number n >= 1 (n = 1: translation).
+    Bending,
+    /// The extensional mode of wave number n >= 1.
+    Extensional,
+}
+
+/// One identified mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearMode {
+    /// Circumferential wave number.
+    pub wave_number: usize,
+    /// Kind.
+    pub kind: ModeKind,
+    /// Undamped natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Modal damping ratio.
+    pub damping_ratio: f64,
+}
+
+fn forces(model: &mut FullModel, s: &State) -> Vec<f64> {
+    model.structural_forces(s).0.iter().flat_map(|f| [f[0], f[1]]).collect()
+}
+
+/// `K·v` by central differences of the node forces about `s` (velocities zero).
+fn k_apply(model: &mut FullModel, s: &State, v: &[f64]) -> Vec<f64> {
+    let h = FD_REL * model.params.belt_radius;
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300);
+    let mut sp = s.clone();
+    let mut sm = s.clone();
+    for (i, p) in sp.pos.iter_mut().enumerate() {
+        p[0] += h * v[2 * i] / norm;
+        p[1] += h * v[2 * i + 1] / norm;
+    }
+    for (i, p) in sm.pos.iter_mut().enumerate() {
+        p[0] -= h * v[2 * i] / norm;
+        p[1] -= h * v[2 * i + 1] / norm;
+    }
+    let fp = forces(model, &sp);
+    let fm = forces(model, &sm);
+    fp.iter().zip(&fm).map(|(a, b)| -(a - b) / (2.0 * h) * norm).collect()
+}
+
+/// The largest eigenvalue of `M⁻¹K` (rad²/s²) about `s` by power iteration.
+pub fn max_eigenvalue(model: &mut FullModel, s: &State, iterations: usize) -> f64 {
+    let n = 2 * s.pos.len();
+    // Start from the highest spatial harmonic, where the largest eigenvalue lives.
+    let mut v: Vec<f64> = (0..n).map(|i| if (i / 2) % 2 == 0 { 1.0 } else { -1.0 } * if i % 2 == 0 { 1.0 } else { 0.7 }).collect();
+    let m = model.d.m;
+    let mut lam = 0.0;
+    for _ in 0..iterations {
+        let kv = k_apply(model, s, &v);
+        let num: f64 = v.iter().zip(&kv).map(|(a, b)| a * b).sum();
+        let den: f64 = v.iter().map(|a| a * a).sum::<f64>() * m;
+        lam = num / den;
+        let norm = kv.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(norm > 0.0) {
+            break;
+        }
+        v = kv.iter().map(|x| x / norm).collect();
+    }
+    lam.max(0.0)
+}
+
+/// Stiffness and damping matrices about the reference state (rim held, spindle fixed).
+#[must_use]
+pub fn matrices(model: &mut FullModel) -> (DMatrix<f64>, DMatrix<f64>) {
+    let s0 = model.initial_state([0.0, 0.0], [0.0, 0.0], 0.0);
+    let n = 2 * s0.pos.len();
+    let h = FD_REL * model.params.belt_radius;
+    let mut k = DMatrix::zeros(n, n);
+    let mut c = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let (node, comp) = (j / 2, j % 2);
+        let mut sp = s0.clone();
+        let mut sm = s0.clone();
+        sp.pos[node][comp] += h;
+        sm.pos[node][comp] -= h;
+        let fp = forces(model, &sp);
+        let fm = forces(model, &sm);
+        let hv = 1e-4;
+        let mut vp = s0.clone();
+        let mut vm = s0.clone();
+        vp.vel[node][comp] += hv;
+        vm.vel[node][comp] -= hv;
+        let gp = forces(model, &vp);
+        let gm = forces(model, &vm);
+        for i in 0..n {
+            k[(i, j)] = -(fp[i] - fm[i]) / (2.0 * h);
+            c[(i, j)] = -(gp[i] - gm[i]) / (2.0 * hv);
+        }
+    }
+    let ks = (&k + k.transpose()) * 0.5;
+    let cs = (&c + c.transpose()) * 0.5;
+    (ks, cs)
+}
+
+/// All modes of the linearised model, classified, in ascending frequency.
+#[must_use]
+pub fn modes(model: &mut FullModel) -> Vec<LinearMode> {
+    let (k, c) = matrices(model);
+    let m = model.d.m;
+    let n_nodes = model.d.n;
+    let eig = SymmetricEigen::new(&k / m);
+    let dir = model.d.dir.clone();
+    let mut out = Vec::with_capacity(eig.eigenvalues.len());
+    for (idx, &lam) in eig.eigenvalues.iter().enumerate() {
+        let phi: DVector<f64> = eig.eigenvectors.column(idx).into_owned();
+        let w = lam.max(0.0).sqrt();
+        let num = (phi.transpose() * &c * &phi)[(0, 0)];
+        let den = m * phi.norm_squared();
+        let zeta = if w > 0.0 { num / (2.0 * w * den) } else { 0.0 };
+        // Radial and tangential displacement of each node.
+        let mut ur = vec![0.0; n_nodes];
+        let mut ut = vec![0.0; n_nodes];
+        for i in 0..n_nodes {
+            let e = dir[i];
+            let d = [phi[2 * i], phi[2 * i + 1]];
+            ur[i] = d[0] * e[0] + d[1] * e[1];
+            ut[i] = d[0] * e[1] - d[1] * e[0];
+        }
+        let mut best = (0usize, -1.0_f64, 0.0_f64, 0.0_f64);
+        for h in 0..=n_nodes / 2 {
+            let (mut rc, mut rs, mut tc, mut ts) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..n_nodes {
+                let psi = std::f64::consts::TAU * (h * i) as f64 / n_nodes as f64;
+                let (sn, cs) = psi.sin_cos();
+                rc += ur[i] * cs;
+                rs += ur[i] * sn;
+                tc += ut[i] * cs;
+                ts += ut[i] * sn;
+            }
+            let radial = rc * rc + rs * rs;
+            let tangential = tc * tc + ts * ts;
+            let a = radial + tangential;
+            if a > best.1 {
+                best = (h, a, radial, tangential);
+            }
+        }
+        let (wave, _, radial, tangential) = best;
+        // Inextensible modes move mostly radially (|u_t| = |u_r|/n), extensional ones mostly
+        // tangentially; at n = 1 the two are alike and the lower one is the bending mode.
+        let kind = match wave {
+            0 if tangential > radial => ModeKind::Torsion,
+            0 => ModeKind::Breathing,
+            1 => ModeKind::Bending,
+            _ if tangential <= radial => ModeKind::Bending,
+            _ => ModeKind::Extensional,
+        };
+        out.push(LinearMode {
+            wave_number: wave,
+            kind,
+            frequency_hz: ringtire::rad_s_to_hz(w),
+            damping_ratio: zeta,
+        });
+    }
+    out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    out
+}
+
+/// The ring modes: torsion, then the lowest (inextensible) mode of each wave number
+/// `1..=max_wave_number`. `None` where no mode of that wave number was found.
+#[must_use]
+pub fn ring_modes(all: &[LinearMode], max_wave_number: usize) -> Vec<Option<LinearMode>> {
+    let mut v = vec![all.iter().copied().find(|m| m.kind == ModeKind::Torsion)];
+    for n in 1..=max_wave_number {
+        v.push(all.iter().copied().find(|m| m.wave_number == n && m.kind == ModeKind::Bending));
+    }
+    v
+}
