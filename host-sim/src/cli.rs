@@ -35,6 +35,137 @@ pub enum Command {
     Envelope(EnvelopeArgs),
     /// Reproduce the paper's Tables 2 and 4 from the bundled data and check every number.
     Tables(TablesArgs),
+    /// Modal rig: fixed spindle, unloaded; torsion, translation and n = 2..8 against Eq. 3 / Eq. 8.
+    Modal(ModalArgs),
+    /// Static rig: vertical load against deflection, vertical stiffness and contact length.
+    Static(StaticArgs),
+    /// Quasistatic cleat envelopment (SAE J2731 style) at several preloads (Figs. 10 and 11).
+    Envelop(EnvelopArgs),
+    /// Dynamic cleat test (SAE J2730 style): spindle forces and spectra over a cleat (Figs. 13-18).
+    Cleat(CleatArgs),
+}
+
+/// Which tire model runs a rig.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The full nonlinear flexible-belt model.
+    Full,
+}
+
+/// Options every rig shares.
+#[derive(Debug, Args)]
+pub struct RigCommon {
+    /// Tire file (default: the bundled P235/75R17), or bundled:NAME.
+    #[arg(long, value_name = "FILE")]
+    pub tire: Option<String>,
+    /// Tire model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Full)]
+    pub model: ModelArg,
+    /// Belt segments of the full model.
+    #[arg(long, value_name = "N", default_value_t = crate::full::params::DEFAULT_SEGMENTS)]
+    pub segments: usize,
+    /// Time step [s], e.g. "10 us" (default: 10 us, or 80 % of the stability limit if smaller).
+    #[arg(long, value_name = "S")]
+    pub dt: Option<String>,
+    /// Write the time histories to FILE (CSV: time_s, fx_n, fz_n, my_nm, then rig columns).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Shared output options.
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// `ringtire modal`.
+#[derive(Debug, Args)]
+pub struct ModalArgs {
+    /// Spin rate [Hz]; 0 for the non-rotating modes (linearised eigenanalysis). Rotating
+    /// modes come from an impulse response in the fixed frame.
+    #[arg(long, value_name = "F", default_value_t = 0.0)]
+    pub spin_hz: f64,
+    /// Highest wave number reported.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub max_wave_number: u32,
+    /// Length of the impulse response for the rotating case [s].
+    #[arg(long, value_name = "S", default_value_t = 2.0)]
+    pub duration: f64,
+    /// Shared rig options.
+    #[command(flatten)]
+    pub rig: RigCommon,
+}
+
+/// `ringtire static`.
+#[derive(Debug, Args)]
+pub struct StaticArgs {
+    /// Largest vertical load of the sweep [N].
+    #[arg(long, value_name = "N", default_value_t = 10_000.0)]
+    pub max_load: f64,
+    /// Deflection step of the sweep [m], e.g. "2 mm".
+    #[arg(long, value_name = "M", default_value = "2 mm")]
+    pub step: String,
+    /// Load at which the vertical stiffness and contact length are reported [N].
+    #[arg(long, value_name = "N", default_value_t = 4450.0)]
+    pub preload: f64,
+    /// Shared rig options.
+    #[command(flatten)]
+    pub rig: RigCommon,
+}
+
+/// `ringtire envelop`.
+#[derive(Debug, Args)]
+pub struct EnvelopArgs {
+    /// Preloads [N], comma-separated, set under displacement control.
+    #[arg(long, value_name = "N,...", value_delimiter = ',', default_value = "2670,4450,6230,8010,9790")]
+    pub preloads: Vec<f64>,
+    /// Square cleat: height and width [m].
+    #[arg(long, value_name = "M", default_value = "14 mm")]
+    pub cleat: String,
+    /// Rolling speed [m/s] (slow: quasistatic).
+    #[arg(long, value_name = "M/S", default_value_t = 0.5)]
+    pub speed: f64,
+    /// Shared rig options.
+    #[command(flatten)]
+    pub rig: RigCommon,
+}
+
+/// Cleat profile of the dynamic test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CleatProfileArg {
+    /// Semicircle of radius --cleat-size.
+    Semicircular,
+    /// Square of side --cleat-size.
+    Rectangular,
+}
+
+/// `ringtire cleat`.
+#[derive(Debug, Args)]
+pub struct CleatArgs {
+    /// Rolling speed [km/h].
+    #[arg(long, value_name = "KMH", default_value_t = 30.0)]
+    pub speed_kmh: f64,
+    /// Speed sweep START:END:STEP [km/h] for the waterfall (Fig. 17).
+    #[arg(long, value_name = "A:B:S")]
+    pub sweep: Option<String>,
+    /// Band-passed Fx-Fz orbit LOW:HIGH [Hz] (Fig. 18) and its direction of rotation.
+    #[arg(long, value_name = "LO:HI")]
+    pub orbit: Option<String>,
+    /// Preload that sets the fixed spindle height [N].
+    #[arg(long, value_name = "N", default_value_t = 4450.0)]
+    pub preload: f64,
+    /// Cleat profile.
+    #[arg(long, value_enum, default_value_t = CleatProfileArg::Semicircular)]
+    pub profile: CleatProfileArg,
+    /// Cleat size: radius of the semicircle or side of the square [m].
+    #[arg(long, value_name = "M", default_value = "10 mm")]
+    pub cleat_size: String,
+    /// Sampled cleat profile from a CSV file with columns s_m,h_m (overrides --profile).
+    #[arg(long, value_name = "FILE")]
+    pub cleat_csv: Option<PathBuf>,
+    /// Drum radius [m]; default: a flat road.
+    #[arg(long, value_name = "M")]
+    pub drum_radius: Option<String>,
+    /// Shared rig options.
+    #[command(flatten)]
+    pub rig: RigCommon,
 }
 
 /// Options every subcommand shares.

@@ -22,5 +22,9 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::RigidRing(a) => rigid_ring::run(a),
         Command::Envelope(a) => envelope::run(a),
         Command::Tables(a) => tables::run(a),
+        Command::Modal(a) => crate::rigs::modal::run(a),
+        Command::Static(a) => crate::rigs::static_rig::run(a),
+        Command::Envelop(a) => crate::rigs::envelop::run(a),
+        Command::Cleat(a) => crate::rigs::cleat::run(a),
     }
 }

@@ -104,6 +104,8 @@ pub struct Derived {
     pub dt: f64,
     /// Stability limit of the step, s.
     pub dt_limit: f64,
+    /// Area enclosed by the reference belt, m² (zero of the pressure potential).
+    pub area0: f64,
 }
 
 /// The state of the model.
@@ -206,7 +208,7 @@ pub struct Energy {
     pub kinetic: f64,
     /// Elastic energy of the belt, sidewall and tread.
     pub elastic: f64,
-    /// Potential of the follower pressure, `−q·A`.
+    /// Potential of the follower pressure, `−q·(A − A0)`, zero for the reference belt.
     pub pressure: f64,
 }
 
@@ -313,6 +315,7 @@ impl FullModel {
             h_sw: r - params.rim_radius,
             dt: 1e-5,
             dt_limit: f64::INFINITY,
+            area0: 0.5 * nf * r * r * (2.0 * half).sin(),
         };
         let scratch = Scratch {
             force: vec![[0.0; 2]; n],
@@ -666,7 +669,7 @@ impl FullModel {
                 e.elastic += 0.5 * d.bend_k * (beta - d.beta0).powi(2);
             }
         }
-        e.pressure = -d.q * 0.5 * area2;
+        e.pressure = -d.q * (0.5 * area2 - d.area0);
         let (st, ct) = s.theta.sin_cos();
         let beta = self.params.sidewall_progression;
         for i in 0..n {

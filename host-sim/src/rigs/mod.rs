@@ -1,0 +1,112 @@
+//! The test rigs: `ringtire modal | static | envelop | cleat`.
+//!
+//! Every rig takes `--tire` (default: the bundled tire), `--model full`, `--json`, `--csv` and
+//! `--plot`. The CSV columns start with `time_s`, `fx_n`, `fz_n`, `my_nm`: the forces and the
+//! moment that the tire applies to the spindle, in ISO 8855 axes (x forward, z up), SI units.
+
+pub mod cleat;
+pub mod envelop;
+pub mod modal;
+pub mod settle;
+pub mod static_rig;
+
+use crate::cli::RigCommon;
+use crate::error::{Error, Result};
+use crate::full::{FullModel, FullParams, ModelOptions};
+use crate::tire_file::TireFile;
+use crate::units::{self, Dimension};
+use std::path::Path;
+
+/// The tire and the full model a rig runs on.
+pub struct RigSetup {
+    /// The tire file.
+    pub tire: TireFile,
+    /// The model.
+    pub model: FullModel,
+}
+
+/// Builds the model for a rig.
+///
+/// # Errors
+/// File errors, paper-form coefficients, missing full-model data, or a step size beyond the
+/// stability limit.
+pub fn setup(rig: &RigCommon, options: ModelOptions) -> Result<RigSetup> {
+    let tire = TireFile::load_or_default(rig.tire.as_deref())?;
+    let params = FullParams::from_tire(&tire, rig.segments)?;
+    let dt = rig
+        .dt
+        .as_deref()
+        .map(|t| units::parse_or_si(t, Dimension::Time).map_err(|e| Error::option("--dt", e)))
+        .transpose()?;
+    let model = FullModel::new(params, ModelOptions { dt, ..options })?;
+    Ok(RigSetup { tire, model })
+}
+
+/// A time-history table for CSV output.
+#[derive(Clone, Debug, Default)]
+pub struct History {
+    /// Column names after `time_s, fx_n, fz_n, my_nm`.
+    pub extra: Vec<String>,
+    /// Rows: time, fx, fz, my, extra...
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl History {
+    /// A history with these extra columns.
+    #[must_use]
+    pub fn new(extra: &[&str]) -> Self {
+        Self {
+            extra: extra.iter().map(|s| (*s).to_owned()).collect(),
+            rows: Vec::new(),
+        }
+    }
+}
+
+/// Writes histories as one CSV file (whole or not at all). With several histories, a first
+/// column `run` numbers them.
+///
+/// # Errors
+/// A write error.
+pub fn write_csv(path: &Path, rig: &str, runs: &[(String, &History)]) -> Result<()> {
+    let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    let extra = runs.first().map(|r| r.1.extra.clone()).unwrap_or_default();
+    let mut header = vec!["time_s".to_owned(), "fx_n".into(), "fz_n".into(), "my_nm".into()];
+    header.extend(extra);
+    if runs.len() > 1 {
+        header.push("run".into());
+    }
+    w.write_record(&header).map_err(csv_err)?;
+    for (name, h) in runs {
+        for row in &h.rows {
+            let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.9e}")).collect();
+            if runs.len() > 1 {
+                rec.push(name.clone());
+            }
+            w.write_record(&rec).map_err(csv_err)?;
+        }
+    }
+    let bytes = w.into_inner().map_err(|e| Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    let mut text = format!(
+        "# ringtire {rig}: forces and moment the tire applies to the spindle, ISO 8855 axes (x forward, z up, y left), SI units\n"
+    );
+    text.push_str(&String::from_utf8_lossy(&bytes));
+    crate::plot::write_atomic(path, &text)
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+#[must_use]
+pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}") {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_message(what.to_owned());
+    pb
+}
