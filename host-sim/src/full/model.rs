@@ -106,7 +106,12 @@ pub struct Derived {
     pub dt_limit: f64,
     /// Area enclosed by the reference belt, m² (zero of the pressure potential).
     pub area0: f64,
+    /// The least friction coefficient of the law for pressures up to [`PRESSURE_CAP`].
+    pub mu_floor: f64,
 }
+
+/// Contact pressure up to which [`Derived::mu_floor`] bounds the friction law from below, Pa.
+pub const PRESSURE_CAP: f64 = 5.0e6;
 
 /// The state of the model.
 #[derive(Clone, Debug, PartialEq)]
@@ -316,6 +321,8 @@ impl FullModel {
             dt: 1e-5,
             dt_limit: f64::INFINITY,
             area0: 0.5 * nf * r * r * (2.0 * half).sin(),
+            mu_floor: params.friction_static.min(params.friction_sliding)
+                * (PRESSURE_CAP / params.friction_reference_pressure).powf(-params.friction_pressure_exponent),
         };
         let scratch = Scratch {
             force: vec![[0.0; 2]; n],
@@ -558,10 +565,22 @@ impl FullModel {
                     let u = if s.tread_contact[idx] { s.tread_u[idx] } else { 0.0 };
                     let trial = d.ks * u + d.cs * slide;
                     let pressure = (fn_ / d.area).max(1.0);
-                    let mu = (p.friction_sliding
-                        + (p.friction_static - p.friction_sliding) * (-slide.abs() / p.friction_sliding_velocity).exp())
-                        * (pressure / p.friction_reference_pressure).powf(-p.friction_pressure_exponent);
-                    let limit = mu * fn_;
+                    // Cheap test first: below the least friction the law can give at this
+                    // pressure (up to PRESSURE_CAP), the element sticks whatever its slip speed.
+                    let stick_for_sure = pressure <= PRESSURE_CAP && trial.abs() <= d.mu_floor * fn_;
+                    let limit = if stick_for_sure {
+                        f64::INFINITY
+                    } else {
+                        let pf = if p.friction_pressure_exponent == 0.0 {
+                            1.0
+                        } else {
+                            (pressure / p.friction_reference_pressure).powf(-p.friction_pressure_exponent)
+                        };
+                        let mu = (p.friction_sliding
+                            + (p.friction_static - p.friction_sliding) * (-slide.abs() / p.friction_sliding_velocity).exp())
+                            * pf;
+                        mu * fn_
+                    };
                     if trial.abs() <= limit {
                         fs = trial;
                         s.tread_u[idx] = u + d.dt * slide;
