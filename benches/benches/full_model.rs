@@ -4,7 +4,13 @@
 //! the flat road and 0.5 s after the cleat passes the wheel centre, 0.9 s of simulated time
 //! (90,000 steps), from the settled preload state. The real-time factor is the median time
 //! divided by 0.9 s. Run: `cargo bench -p ringtire-benches --bench full_model`.
-#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::float_cmp)]
+#![allow(
+    missing_docs,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ringtire_host_sim::full::{CleatShape, FullModel, FullParams, ModelOptions, Surface};
@@ -21,7 +27,12 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("full_model");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     g.bench_function("cleat_run_30kmh_0.9s_simulated", |b| {
-        b.iter(|| cleat::run_speed(&mut model, &prep, Surface::Flat, &shape, 30.0 / 3.6).expect("run").samples.len())
+        b.iter(|| {
+            cleat::run_speed(&mut model, &prep, Surface::Flat, &shape, 30.0 / 3.6)
+                .expect("run")
+                .samples
+                .len()
+        })
     });
     g.finish();
 }

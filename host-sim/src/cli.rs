@@ -105,6 +105,10 @@ pub struct StaticArgs {
     /// Load at which the vertical stiffness and contact length are reported [N].
     #[arg(long, value_name = "N", default_value_t = 4450.0)]
     pub preload: f64,
+    /// Also settle the preload under force control (a free spindle carrying the load) and
+    /// report its deflection beside the displacement-controlled one.
+    #[arg(long)]
+    pub force_control: bool,
     /// Shared rig options.
     #[command(flatten)]
     pub rig: RigCommon,
@@ -114,7 +118,12 @@ pub struct StaticArgs {
 #[derive(Debug, Args)]
 pub struct EnvelopArgs {
     /// Preloads [N], comma-separated, set under displacement control.
-    #[arg(long, value_name = "N,...", value_delimiter = ',', default_value = "2670,4450,6230,8010,9790")]
+    #[arg(
+        long,
+        value_name = "N,...",
+        value_delimiter = ',',
+        default_value = "2670,4450,6230,8010,9790"
+    )]
     pub preloads: Vec<f64>,
     /// Square cleat: height and width [m].
     #[arg(long, value_name = "M", default_value = "14 mm")]
@@ -134,6 +143,8 @@ pub enum CleatProfileArg {
     Semicircular,
     /// Square of side --cleat-size.
     Rectangular,
+    /// Trapezoid of height --cleat-size, with --top-width and --bottom-width.
+    Trapezoidal,
 }
 
 /// `ringtire cleat`.
@@ -157,6 +168,12 @@ pub struct CleatArgs {
     /// Cleat size: radius of the semicircle or side of the square [m].
     #[arg(long, value_name = "M", default_value = "10 mm")]
     pub cleat_size: String,
+    /// Top width of a trapezoidal cleat [m].
+    #[arg(long, value_name = "M", default_value = "20 mm")]
+    pub top_width: String,
+    /// Bottom width of a trapezoidal cleat [m].
+    #[arg(long, value_name = "M", default_value = "40 mm")]
+    pub bottom_width: String,
     /// Sampled cleat profile from a CSV file with columns s_m,h_m (overrides --profile).
     #[arg(long, value_name = "FILE")]
     pub cleat_csv: Option<PathBuf>,

@@ -427,11 +427,21 @@ fn ring_coefficients(
     }
 }
 
-fn opt_positive(file: &str, field: &str, text: Option<&String>, dim: Dimension) -> Result<Option<f64>> {
+fn opt_positive(
+    file: &str,
+    field: &str,
+    text: Option<&String>,
+    dim: Dimension,
+) -> Result<Option<f64>> {
     text.map(|t| positive(file, field, t, dim)).transpose()
 }
 
-fn opt_non_negative(file: &str, field: &str, text: Option<&String>, dim: Dimension) -> Result<Option<f64>> {
+fn opt_non_negative(
+    file: &str,
+    field: &str,
+    text: Option<&String>,
+    dim: Dimension,
+) -> Result<Option<f64>> {
     text.map(|t| {
         let v = quantity(file, field, t, dim)?;
         if v >= 0.0 {
@@ -445,9 +455,11 @@ fn opt_non_negative(file: &str, field: &str, text: Option<&String>, dim: Dimensi
 
 fn ratio_in(file: &str, field: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<Option<f64>> {
     match v {
-        Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
-            Err(Error::field(file, field, format!("{x} must be in [{lo}, {hi}]")))
-        }
+        Some(x) if !(x.is_finite() && x >= lo && x <= hi) => Err(Error::field(
+            file,
+            field,
+            format!("{x} must be in [{lo}, {hi}]"),
+        )),
         other => Ok(other),
     }
 }
@@ -455,29 +467,86 @@ fn ratio_in(file: &str, field: &str, v: Option<f64>, lo: f64, hi: f64) -> Result
 fn full_data(file: &str, raw: &RawTire) -> Result<FullData> {
     use Dimension as D;
     let mut d = FullData {
-        extension_frequency: opt_positive(file, "belt.extension_frequency", raw.belt.extension_frequency.as_ref(), D::Frequency)?,
+        extension_frequency: opt_positive(
+            file,
+            "belt.extension_frequency",
+            raw.belt.extension_frequency.as_ref(),
+            D::Frequency,
+        )?,
         ..FullData::default()
     };
     if let Some(t) = &raw.tread {
         d.tread_thickness = opt_positive(file, "tread.thickness", t.thickness.as_ref(), D::Length)?;
         d.tread_width = opt_positive(file, "tread.width", t.width.as_ref(), D::Length)?;
-        d.tread_radial_stiffness = opt_positive(file, "tread.radial_stiffness", t.radial_stiffness.as_ref(), D::StiffnessPerArea)?;
-        d.tread_shear_stiffness = opt_positive(file, "tread.shear_stiffness", t.shear_stiffness.as_ref(), D::StiffnessPerArea)?;
-        d.tread_radial_damping = opt_non_negative(file, "tread.radial_damping", t.radial_damping.as_ref(), D::DampingPerArea)?;
-        d.tread_shear_damping = opt_non_negative(file, "tread.shear_damping", t.shear_damping.as_ref(), D::DampingPerArea)?;
+        d.tread_radial_stiffness = opt_positive(
+            file,
+            "tread.radial_stiffness",
+            t.radial_stiffness.as_ref(),
+            D::StiffnessPerArea,
+        )?;
+        d.tread_shear_stiffness = opt_positive(
+            file,
+            "tread.shear_stiffness",
+            t.shear_stiffness.as_ref(),
+            D::StiffnessPerArea,
+        )?;
+        d.tread_radial_damping = opt_non_negative(
+            file,
+            "tread.radial_damping",
+            t.radial_damping.as_ref(),
+            D::DampingPerArea,
+        )?;
+        d.tread_shear_damping = opt_non_negative(
+            file,
+            "tread.shear_damping",
+            t.shear_damping.as_ref(),
+            D::DampingPerArea,
+        )?;
         if let Some(k) = t.elements_per_segment
             && !(1..=16).contains(&k)
         {
-            return Err(Error::field(file, "tread.elements_per_segment", format!("{k} must be in 1..=16")));
+            return Err(Error::field(
+                file,
+                "tread.elements_per_segment",
+                format!("{k} must be in 1..=16"),
+            ));
         }
         d.tread_elements_per_segment = t.elements_per_segment;
     }
     if let Some(f) = &raw.friction {
-        d.friction_static = ratio_in(file, "friction.static_coefficient", f.static_coefficient, 0.0, 5.0)?;
-        d.friction_sliding = ratio_in(file, "friction.sliding_coefficient", f.sliding_coefficient, 0.0, 5.0)?;
-        d.friction_sliding_velocity = opt_positive(file, "friction.sliding_velocity", f.sliding_velocity.as_ref(), D::Velocity)?;
-        d.friction_reference_pressure = opt_positive(file, "friction.reference_pressure", f.reference_pressure.as_ref(), D::Pressure)?;
-        d.friction_pressure_exponent = ratio_in(file, "friction.pressure_exponent", f.pressure_exponent, 0.0, 1.0)?;
+        d.friction_static = ratio_in(
+            file,
+            "friction.static_coefficient",
+            f.static_coefficient,
+            0.0,
+            5.0,
+        )?;
+        d.friction_sliding = ratio_in(
+            file,
+            "friction.sliding_coefficient",
+            f.sliding_coefficient,
+            0.0,
+            5.0,
+        )?;
+        d.friction_sliding_velocity = opt_positive(
+            file,
+            "friction.sliding_velocity",
+            f.sliding_velocity.as_ref(),
+            D::Velocity,
+        )?;
+        d.friction_reference_pressure = opt_positive(
+            file,
+            "friction.reference_pressure",
+            f.reference_pressure.as_ref(),
+            D::Pressure,
+        )?;
+        d.friction_pressure_exponent = ratio_in(
+            file,
+            "friction.pressure_exponent",
+            f.pressure_exponent,
+            0.0,
+            1.0,
+        )?;
     }
     if let Some(w) = &raw.wheel {
         d.wheel_inertia = opt_positive(file, "wheel.inertia", w.inertia.as_ref(), D::Inertia)?;
@@ -495,7 +564,13 @@ fn full_data(file: &str, raw: &RawTire) -> Result<FullData> {
                 ));
             }
         };
-        d.sidewall_progression = ratio_in(file, "sidewall.radial_progression", s.radial_progression, 0.0, 100.0)?;
+        d.sidewall_progression = ratio_in(
+            file,
+            "sidewall.radial_progression",
+            s.radial_progression,
+            0.0,
+            100.0,
+        )?;
     }
     Ok(d)
 }

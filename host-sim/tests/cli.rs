@@ -371,7 +371,10 @@ fn modal_rig_json_lists_wave_number_branch_and_frequency() {
     let modes = v["modes"].as_array().expect("modes");
     assert_eq!(modes.len(), 5);
     for m in modes {
-        assert!(m["wave_number"].is_u64() && m["branch"].is_string() && m["frequency_hz"].is_number(), "{m}");
+        assert!(
+            m["wave_number"].is_u64() && m["branch"].is_string() && m["frequency_hz"].is_number(),
+            "{m}"
+        );
     }
 }
 
@@ -383,13 +386,25 @@ fn rig_errors_are_clear() {
         &["ring.formulation", "consistent", "52 Hz", "Fix"],
     );
     // A step beyond the stability limit.
-    fails_with(&ringtire(&["modal", "--dt", "50 us"]), &["--dt", "stability limit"]);
+    fails_with(
+        &ringtire(&["modal", "--dt", "50 us"]),
+        &["--dt", "stability limit"],
+    );
     fails_with(&ringtire(&["modal", "--dt", "fast"]), &["--dt"]);
     // An impossible preload.
-    fails_with(&ringtire(&["cleat", "--preload", "1e6", "--segments", "64"]), &["impossible preload"]);
+    fails_with(
+        &ringtire(&["cleat", "--preload", "1e6", "--segments", "64"]),
+        &["impossible preload"],
+    );
     // Missing full-model data.
-    let t = Temp::new("no-tread.toml", &GOOD_TIRE.replace("formulation = \"paper\"", "formulation = \"consistent\""));
-    fails_with(&ringtire(&["static", "--tire", t.path()]), &["geometry.unloaded_radius", "full model"]);
+    let t = Temp::new(
+        "no-tread.toml",
+        &GOOD_TIRE.replace("formulation = \"paper\"", "formulation = \"consistent\""),
+    );
+    fails_with(
+        &ringtire(&["static", "--tire", t.path()]),
+        &["geometry.unloaded_radius", "full model"],
+    );
     fails_with(&ringtire(&["cleat", "--sweep", "10:5:5"]), &["--sweep"]);
     fails_with(&ringtire(&["cleat", "--orbit", "80"]), &["--orbit"]);
     fails_with(&ringtire(&["modal", "--segments", "4"]), &["--segments"]);
@@ -405,7 +420,11 @@ fn rig_csv_has_the_documented_columns() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&p).expect("csv");
     let mut lines = text.lines();
-    assert!(lines.next().is_some_and(|l| l.starts_with('#') && l.contains("ISO 8855")));
+    assert!(
+        lines
+            .next()
+            .is_some_and(|l| l.starts_with('#') && l.contains("ISO 8855"))
+    );
     let header = lines.next().expect("header");
     assert!(header.starts_with("time_s,fx_n,fz_n,my_nm"), "{header}");
     assert!(lines.count() > 1000);

@@ -41,7 +41,12 @@ pub struct LinearMode {
 }
 
 fn forces(model: &mut FullModel, s: &State) -> Vec<f64> {
-    model.structural_forces(s).0.iter().flat_map(|f| [f[0], f[1]]).collect()
+    model
+        .structural_forces(s)
+        .0
+        .iter()
+        .flat_map(|f| [f[0], f[1]])
+        .collect()
 }
 
 /// `K·v` by central differences of the node forces about `s` (velocities zero).
@@ -60,14 +65,19 @@ fn k_apply(model: &mut FullModel, s: &State, v: &[f64]) -> Vec<f64> {
     }
     let fp = forces(model, &sp);
     let fm = forces(model, &sm);
-    fp.iter().zip(&fm).map(|(a, b)| -(a - b) / (2.0 * h) * norm).collect()
+    fp.iter()
+        .zip(&fm)
+        .map(|(a, b)| -(a - b) / (2.0 * h) * norm)
+        .collect()
 }
 
 /// The largest eigenvalue of `M⁻¹K` (rad²/s²) about `s` by power iteration.
 pub fn max_eigenvalue(model: &mut FullModel, s: &State, iterations: usize) -> f64 {
     let n = 2 * s.pos.len();
     // Start from the highest spatial harmonic, where the largest eigenvalue lives.
-    let mut v: Vec<f64> = (0..n).map(|i| if (i / 2) % 2 == 0 { 1.0 } else { -1.0 } * if i % 2 == 0 { 1.0 } else { 0.7 }).collect();
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| if (i / 2) % 2 == 0 { 1.0 } else { -1.0 } * if i % 2 == 0 { 1.0 } else { 0.7 })
+        .collect();
     let m = model.d.m;
     let mut lam = 0.0;
     for _ in 0..iterations {
@@ -76,7 +86,7 @@ pub fn max_eigenvalue(model: &mut FullModel, s: &State, iterations: usize) -> f6
         let den: f64 = v.iter().map(|a| a * a).sum::<f64>() * m;
         lam = num / den;
         let norm = kv.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(norm > 0.0) {
+        if norm.is_nan() || norm <= 0.0 {
             break;
         }
         v = kv.iter().map(|x| x / norm).collect();
@@ -186,7 +196,11 @@ pub fn modes(model: &mut FullModel) -> Vec<LinearMode> {
 pub fn ring_modes(all: &[LinearMode], max_wave_number: usize) -> Vec<Option<LinearMode>> {
     let mut v = vec![all.iter().copied().find(|m| m.kind == ModeKind::Torsion)];
     for n in 1..=max_wave_number {
-        v.push(all.iter().copied().find(|m| m.wave_number == n && m.kind == ModeKind::Bending));
+        v.push(
+            all.iter()
+                .copied()
+                .find(|m| m.wave_number == n && m.kind == ModeKind::Bending),
+        );
     }
     v
 }

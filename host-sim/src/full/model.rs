@@ -28,6 +28,8 @@
 //! linearised belt (power iteration) plus the tread's stiffness, and checked when the model is
 //! built ([`FullModel::new`]). Symplectic Euler keeps the energy of the undamped system bounded.
 
+#![allow(clippy::needless_range_loop)] // node, segment and element arrays are indexed together
+
 use super::params::FullParams;
 use super::road::Road;
 use crate::error::{Error, Result};
@@ -140,10 +142,17 @@ impl State {
     /// Whether every value is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.pos.iter().chain(&self.vel).all(|p| p[0].is_finite() && p[1].is_finite())
+        self.pos
+            .iter()
+            .chain(&self.vel)
+            .all(|p| p[0].is_finite() && p[1].is_finite())
             && self.theta.is_finite()
             && self.omega.is_finite()
-            && self.center.iter().chain(&self.center_vel).all(|v| v.is_finite())
+            && self
+                .center
+                .iter()
+                .chain(&self.center_vel)
+                .all(|v| v.is_finite())
     }
 }
 
@@ -154,12 +163,15 @@ pub enum Spindle {
     Fixed,
     /// Moves at a constant velocity, m/s.
     Velocity([f64; 2]),
-    /// Free, of mass `mass` (kg), loaded by the external force `load` (N) besides the tire.
+    /// Free, of mass `mass` (kg), loaded by the external force `load` (N) besides the tire,
+    /// with a viscous damper `damping` (N·s/m) to ground (a rig's actuator).
     Force {
         /// External force on the spindle, N.
         load: [f64; 2],
         /// Spindle mass, kg.
         mass: f64,
+        /// Damper to ground, N·s/m.
+        damping: f64,
     },
 }
 
@@ -272,8 +284,10 @@ impl FullModel {
         let mprime = params.belt_mass / (std::f64::consts::TAU * r);
         let w_ext = ringtire::hz_to_rad_s(params.extension_frequency_hz);
         let ea = mprime * r * r * (w_ext * w_ext - c.c_r);
-        if !(ea > 0.0) {
-            return Err(Error::Model("belt extension frequency too low for the sidewall stiffness".into()));
+        if ea.is_nan() || ea <= 0.0 {
+            return Err(Error::Model(
+                "belt extension frequency too low for the sidewall stiffness".into(),
+            ));
         }
         let l0 = chord / (1.0 + t0 / ea);
         let ka = ea / l0;
@@ -322,7 +336,8 @@ impl FullModel {
             dt_limit: f64::INFINITY,
             area0: 0.5 * nf * r * r * (2.0 * half).sin(),
             mu_floor: params.friction_static.min(params.friction_sliding)
-                * (PRESSURE_CAP / params.friction_reference_pressure).powf(-params.friction_pressure_exponent),
+                * (PRESSURE_CAP / params.friction_reference_pressure)
+                    .powf(-params.friction_pressure_exponent),
         };
         let scratch = Scratch {
             force: vec![[0.0; 2]; n],
@@ -340,7 +355,10 @@ impl FullModel {
         d.dt = match options.dt {
             Some(dt) => {
                 if !(dt.is_finite() && dt > 0.0) {
-                    return Err(Error::option("--dt", format!("{dt} must be finite and > 0")));
+                    return Err(Error::option(
+                        "--dt",
+                        format!("{dt} must be finite and > 0"),
+                    ));
                 }
                 if dt > limit {
                     return Err(Error::option(
@@ -369,7 +387,11 @@ impl FullModel {
     pub fn initial_state(&self, center: [f64; 2], center_vel: [f64; 2], omega: f64) -> State {
         let d = &self.d;
         let r = self.params.belt_radius;
-        let pos: Vec<[f64; 2]> = d.dir.iter().map(|e| [center[0] + r * e[0], center[1] + r * e[1]]).collect();
+        let pos: Vec<[f64; 2]> = d
+            .dir
+            .iter()
+            .map(|e| [center[0] + r * e[0], center[1] + r * e[1]])
+            .collect();
         let vel = pos
             .iter()
             .map(|p| {
@@ -535,7 +557,9 @@ impl FullModel {
             let lowest = a[1].min(b[1]);
             let near = match road.surface {
                 super::road::Surface::Flat => lowest < reach,
-                super::road::Surface::Drum { .. } => road.local(a, s.t).1.min(road.local(b, s.t).1) < reach,
+                super::road::Surface::Drum { .. } => {
+                    road.local(a, s.t).1.min(road.local(b, s.t).1) < reach
+                }
             };
             for e in 0..k {
                 let idx = j * k + e;
@@ -555,29 +579,39 @@ impl FullModel {
                     s.vel[j][0] + w * (s.vel[jn][0] - s.vel[j][0]),
                     s.vel[j][1] + w * (s.vel[jn][1] - s.vel[j][1]),
                 ];
-                let rel = [vb[0] - hit.surface_velocity[0], vb[1] - hit.surface_velocity[1]];
+                let rel = [
+                    vb[0] - hit.surface_velocity[0],
+                    vb[1] - hit.surface_velocity[1],
+                ];
                 let delta = d.tread_len - hit.distance;
                 let delta_rate = dot(rel, nrm);
                 let fn_ = (d.kn * delta + d.cn * delta_rate).max(0.0);
                 let mut fs = 0.0;
                 let slide = dot(rel, t);
                 if self.options.friction && fn_ > 0.0 {
-                    let u = if s.tread_contact[idx] { s.tread_u[idx] } else { 0.0 };
+                    let u = if s.tread_contact[idx] {
+                        s.tread_u[idx]
+                    } else {
+                        0.0
+                    };
                     let trial = d.ks * u + d.cs * slide;
                     let pressure = (fn_ / d.area).max(1.0);
                     // Cheap test first: below the least friction the law can give at this
                     // pressure (up to PRESSURE_CAP), the element sticks whatever its slip speed.
-                    let stick_for_sure = pressure <= PRESSURE_CAP && trial.abs() <= d.mu_floor * fn_;
+                    let stick_for_sure =
+                        pressure <= PRESSURE_CAP && trial.abs() <= d.mu_floor * fn_;
                     let limit = if stick_for_sure {
                         f64::INFINITY
                     } else {
                         let pf = if p.friction_pressure_exponent == 0.0 {
                             1.0
                         } else {
-                            (pressure / p.friction_reference_pressure).powf(-p.friction_pressure_exponent)
+                            (pressure / p.friction_reference_pressure)
+                                .powf(-p.friction_pressure_exponent)
                         };
                         let mu = (p.friction_sliding
-                            + (p.friction_static - p.friction_sliding) * (-slide.abs() / p.friction_sliding_velocity).exp())
+                            + (p.friction_static - p.friction_sliding)
+                                * (-slide.abs() / p.friction_sliding_velocity).exp())
                             * pf;
                         mu * fn_
                     };
@@ -609,7 +643,8 @@ impl FullModel {
         }
         if out.contact_elements > 0 {
             // Extent of the element centres plus one element's arc.
-            out.contact_length = xmax - xmin + std::f64::consts::TAU * self.params.belt_radius / (n * k) as f64;
+            out.contact_length =
+                xmax - xmin + std::f64::consts::TAU * self.params.belt_radius / (n * k) as f64;
         }
         out
     }
@@ -631,7 +666,10 @@ impl FullModel {
             if relax > 0.0 {
                 let rx = s.pos[i][0] - s.center[0];
                 let rz = s.pos[i][1] - s.center[1];
-                let vr = [s.center_vel[0] + s.omega * rz, s.center_vel[1] - s.omega * rx];
+                let vr = [
+                    s.center_vel[0] + s.omega * rz,
+                    s.center_vel[1] - s.omega * rx,
+                ];
                 a[0] -= relax * (s.vel[i][0] - vr[0]);
                 a[1] -= relax * (s.vel[i][1] - vr[1]);
             }
@@ -651,9 +689,13 @@ impl FullModel {
                 s.center[0] += dt * v[0];
                 s.center[1] += dt * v[1];
             }
-            Spindle::Force { load, mass } => {
-                s.center_vel[0] += dt * (fw[0] + load[0]) / mass;
-                s.center_vel[1] += dt * (fw[1] + load[1]) / mass;
+            Spindle::Force {
+                load,
+                mass,
+                damping,
+            } => {
+                s.center_vel[0] += dt * (fw[0] + load[0] - damping * s.center_vel[0]) / mass;
+                s.center_vel[1] += dt * (fw[1] + load[1] - damping * s.center_vel[1]) / mass;
                 s.center[0] += dt * s.center_vel[0];
                 s.center[1] += dt * s.center_vel[1];
             }
@@ -695,10 +737,14 @@ impl FullModel {
             let e0 = d.dir[i];
             let er = [e0[0] * ct + e0[1] * st, e0[1] * ct - e0[0] * st];
             let et = [er[1], -er[0]];
-            let dd = [s.pos[i][0] - s.center[0] - r * er[0], s.pos[i][1] - s.center[1] - r * er[1]];
+            let dd = [
+                s.pos[i][0] - s.center[0] - r * er[0],
+                s.pos[i][1] - s.center[1] - r * er[1],
+            ];
             let ur = dot(dd, er);
             let ut = dot(dd, et);
-            e.elastic += 0.5 * d.kr * ur * ur * (1.0 + 0.5 * beta * ur * ur / (d.h_sw * d.h_sw)) + 0.5 * d.kt * ut * ut;
+            e.elastic += 0.5 * d.kr * ur * ur * (1.0 + 0.5 * beta * ur * ur / (d.h_sw * d.h_sw))
+                + 0.5 * d.kt * ut * ut;
         }
         e
     }

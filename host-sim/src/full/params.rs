@@ -148,7 +148,11 @@ impl FullParams {
         };
         let rim_radius = need(file, "wheel.rim_radius", f.rim_radius)?;
         if rim_radius >= tire.belt.radius {
-            return Err(Error::field(file, "wheel.rim_radius", "must be smaller than the belt radius"));
+            return Err(Error::field(
+                file,
+                "wheel.rim_radius",
+                "must be smaller than the belt radius",
+            ));
         }
         let ext = f.extension_frequency.unwrap_or(450.0);
         let c = tire.ring.coefficients();
@@ -157,13 +161,17 @@ impl FullParams {
             return Err(Error::field(
                 file,
                 "belt.extension_frequency",
-                format!("{ext} Hz: the belt must be nearly inextensible, with its breathing mode above 300 Hz and well above the sidewall's"),
+                format!(
+                    "{ext} Hz: the belt must be nearly inextensible, with its breathing mode above 300 Hz and well above the sidewall's"
+                ),
             ));
         }
         Ok(Self {
             name: tire.name.clone(),
             segments,
-            tread_per_segment: f.tread_elements_per_segment.map_or(DEFAULT_TREAD_PER_SEGMENT, |k| k as usize),
+            tread_per_segment: f
+                .tread_elements_per_segment
+                .map_or(DEFAULT_TREAD_PER_SEGMENT, |k| k as usize),
             belt_mass: tire.belt.mass,
             belt_radius: tire.belt.radius,
             unloaded_radius: r0,
@@ -183,7 +191,11 @@ impl FullParams {
             friction_pressure_exponent: f.friction_pressure_exponent.unwrap_or(0.0),
             wheel_inertia: need(file, "wheel.inertia", f.wheel_inertia)?,
             rim_radius,
-            sidewall_progression: if f.sidewall_progressive { f.sidewall_progression.unwrap_or(1.0) } else { 0.0 },
+            sidewall_progression: if f.sidewall_progressive {
+                f.sidewall_progression.unwrap_or(1.0)
+            } else {
+                0.0
+            },
         })
     }
 

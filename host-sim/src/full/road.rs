@@ -58,7 +58,10 @@ impl Cleat {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
             } else {
-                Err(Error::option("--cleat", format!("{name} = {v} must be finite and > 0")))
+                Err(Error::option(
+                    "--cleat",
+                    format!("{name} = {v} must be finite and > 0"),
+                ))
             }
         };
         let (half, f): (f64, Box<dyn Fn(f64) -> f64>) = match shape {
@@ -79,7 +82,10 @@ impl Cleat {
                 let bt = 0.5 * pos("top width", *top_width)?;
                 let bb = 0.5 * pos("bottom width", *bottom_width)?;
                 if bb < bt {
-                    return Err(Error::option("--cleat", "the bottom width must be >= the top width"));
+                    return Err(Error::option(
+                        "--cleat",
+                        "the bottom width must be >= the top width",
+                    ));
                 }
                 (
                     bb,
@@ -97,10 +103,18 @@ impl Cleat {
             }
             CleatShape::Sampled(points) => {
                 if points.len() < 2 {
-                    return Err(Error::option("--cleat", "a sampled profile needs at least two points"));
+                    return Err(Error::option(
+                        "--cleat",
+                        "a sampled profile needs at least two points",
+                    ));
                 }
-                if points.windows(2).any(|w| !(w[1].0 > w[0].0)) || points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
-                    return Err(Error::option("--cleat", "sampled profile: s must increase and all values be finite"));
+                if points.windows(2).any(|w| w[1].0.is_nan() || w[1].0 <= w[0].0)
+                    || points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite()))
+                {
+                    return Err(Error::option(
+                        "--cleat",
+                        "sampled profile: s must increase and all values be finite",
+                    ));
                 }
                 let pts = points.clone();
                 let s0 = pts[0].0;
@@ -149,7 +163,7 @@ impl Cleat {
     #[must_use]
     pub fn height(&self, s: f64) -> f64 {
         let u = (s - self.s0) / self.step;
-        if !(u >= 0.0) {
+        if u.is_nan() || u < 0.0 {
             return 0.0;
         }
         let i = u.floor() as usize;
@@ -163,7 +177,10 @@ impl Cleat {
     /// The road-coordinate extent `[s0, s1]` of the cleat, m.
     #[must_use]
     pub fn extent(&self) -> (f64, f64) {
-        (self.s0, self.s0 + self.step * (self.heights.len().saturating_sub(1)) as f64)
+        (
+            self.s0,
+            self.s0 + self.step * (self.heights.len().saturating_sub(1)) as f64,
+        )
     }
 
     /// The highest point, m.
@@ -341,14 +358,29 @@ mod tests {
 
     #[test]
     fn cleat_heights() {
-        let c = Cleat::new(&CleatShape::Rectangular { height: 0.014, width: 0.014 }, 0.5).unwrap();
+        let c = Cleat::new(
+            &CleatShape::Rectangular {
+                height: 0.014,
+                width: 0.014,
+            },
+            0.5,
+        )
+        .unwrap();
         assert!((c.height(0.5) - 0.014).abs() < 1e-12);
         assert!((c.height(0.5 + 0.0069) - 0.014).abs() < 1e-12);
         assert_eq!(c.height(0.5 + 0.0075), 0.0);
         let s = Cleat::new(&CleatShape::Semicircular { radius: 0.01 }, 0.0).unwrap();
         assert!((s.height(0.0) - 0.01).abs() < 1e-6);
         assert!((s.height(0.006) - 0.008).abs() < 1e-4);
-        let t = Cleat::new(&CleatShape::Trapezoidal { height: 0.01, top_width: 0.02, bottom_width: 0.04 }, 0.0).unwrap();
+        let t = Cleat::new(
+            &CleatShape::Trapezoidal {
+                height: 0.01,
+                top_width: 0.02,
+                bottom_width: 0.04,
+            },
+            0.0,
+        )
+        .unwrap();
         assert!((t.height(0.015) - 0.005).abs() < 1e-4);
     }
 
@@ -358,7 +390,13 @@ mod tests {
         let hit = road.ray_hit([0.0, 0.005], [0.0, -1.0], 0.02, 0.0).unwrap();
         assert!((hit.distance - 0.005).abs() < 1e-12);
         assert!(road.ray_hit([0.0, 0.03], [0.0, -1.0], 0.02, 0.0).is_none());
-        let drum = Road { surface: Surface::Drum { radius: 1.0, angular_velocity: 2.0 }, cleat: None };
+        let drum = Road {
+            surface: Surface::Drum {
+                radius: 1.0,
+                angular_velocity: 2.0,
+            },
+            cleat: None,
+        };
         let hit = drum.ray_hit([0.0, 0.005], [0.0, -1.0], 0.02, 0.0).unwrap();
         assert!((hit.distance - 0.005).abs() < 1e-9);
         // Top of the drum moves in -x at radius * omega.
@@ -367,7 +405,19 @@ mod tests {
 
     #[test]
     fn ray_meets_cleat_side() {
-        let road = Road { surface: Surface::Flat, cleat: Some(Cleat::new(&CleatShape::Rectangular { height: 0.014, width: 0.014 }, 0.0).unwrap()) };
+        let road = Road {
+            surface: Surface::Flat,
+            cleat: Some(
+                Cleat::new(
+                    &CleatShape::Rectangular {
+                        height: 0.014,
+                        width: 0.014,
+                    },
+                    0.0,
+                )
+                .unwrap(),
+            ),
+        };
         // A ray pointing down-forward from above the road, just before the cleat's front face.
         let n = [0.6, -0.8];
         let hit = road.ray_hit([-0.02, 0.012], n, 0.02, 0.0).unwrap();

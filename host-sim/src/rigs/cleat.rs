@@ -9,7 +9,9 @@ use super::envelop::sibling;
 use super::settle;
 use crate::cli::{CleatArgs, CleatProfileArg};
 use crate::error::{Error, Result};
-use crate::full::{Cleat, CleatShape, Control, FullModel, ModelOptions, Road, Spin, Spindle, State, Surface};
+use crate::full::{
+    Cleat, CleatShape, Control, FullModel, ModelOptions, Road, Spin, Spindle, State, Surface,
+};
 use crate::output::{Out, Table};
 use crate::plot::{self, Chart, Series, Style};
 use crate::signal::{self, Peak, Rotation, Window};
@@ -25,6 +27,9 @@ const AFTER: f64 = 0.5;
 const BEFORE: f64 = 0.1;
 /// Output sample interval, s.
 const SAMPLE: f64 = 1e-4;
+
+/// A band-passed orbit: `(Fx, Fz)` points, its direction and signed-area ratio.
+pub type Orbit = (Vec<(f64, f64)>, Rotation, f64);
 
 /// One cleat run.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,30 +77,65 @@ pub struct Prepared {
 /// # Errors
 /// An impossible preload or divergence.
 pub fn prepare(model: &mut FullModel, surface: Surface, preload: f64) -> Result<Prepared> {
-    let road = Road { surface: match surface {
-        Surface::Drum { radius, .. } => Surface::Drum { radius, angular_velocity: 0.0 },
-        Surface::Flat => Surface::Flat,
-    }, cleat: None };
+    let road = Road {
+        surface: match surface {
+            Surface::Drum { radius, .. } => Surface::Drum {
+                radius,
+                angular_velocity: 0.0,
+            },
+            Surface::Flat => Surface::Flat,
+        },
+        cleat: None,
+    };
     let (state, deflection, o) = settle::preload(model, &road, preload)?;
-    Ok(Prepared { state, deflection, footprint_stiffness: o.stick_shear_stiffness, load: o.fz })
+    Ok(Prepared {
+        state,
+        deflection,
+        footprint_stiffness: o.stick_shear_stiffness,
+        load: o.fz,
+    })
 }
 
 /// Runs one speed (m/s) over the cleat.
 ///
 /// # Errors
 /// Divergence.
-pub fn run_speed(model: &mut FullModel, prep: &Prepared, surface: Surface, shape: &CleatShape, speed: f64) -> Result<CleatRun> {
+pub fn run_speed(
+    model: &mut FullModel,
+    prep: &Prepared,
+    surface: Surface,
+    shape: &CleatShape,
+    speed: f64,
+) -> Result<CleatRun> {
     let mut s = prep.state.clone();
     let re = model.params.unloaded_radius - prep.deflection / 3.0;
     let omega = speed / re;
     let x0 = s.center[0];
     let distance = speed * RUN_IN;
     let (surface, spindle, cleat_pos) = match surface {
-        Surface::Flat => (Surface::Flat, Spindle::Velocity([speed, 0.0]), x0 + distance),
-        Surface::Drum { radius, .. } => (Surface::Drum { radius, angular_velocity: speed / radius }, Spindle::Fixed, distance),
+        Surface::Flat => (
+            Surface::Flat,
+            Spindle::Velocity([speed, 0.0]),
+            x0 + distance,
+        ),
+        Surface::Drum { radius, .. } => (
+            Surface::Drum {
+                radius,
+                angular_velocity: speed / radius,
+            },
+            Spindle::Fixed,
+            distance,
+        ),
     };
-    let road = Road { surface, cleat: Some(Cleat::new(shape, cleat_pos)?) };
-    let cv = if matches!(spindle, Spindle::Velocity(_)) { [speed, 0.0] } else { [0.0, 0.0] };
+    let road = Road {
+        surface,
+        cleat: Some(Cleat::new(shape, cleat_pos)?),
+    };
+    let cv = if matches!(spindle, Spindle::Velocity(_)) {
+        [speed, 0.0]
+    } else {
+        [0.0, 0.0]
+    };
     s.center_vel = cv;
     s.omega = omega;
     for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
@@ -103,7 +143,11 @@ pub fn run_speed(model: &mut FullModel, prep: &Prepared, surface: Surface, shape
         *v = [cv[0] + omega * rz, cv[1] - omega * rx];
     }
     s.t = 0.0;
-    let ctl = Control { spindle, spin: Spin::Free { torque: 0.0 }, relax: 0.0 };
+    let ctl = Control {
+        spindle,
+        spin: Spin::Free { torque: 0.0 },
+        relax: 0.0,
+    };
     let dt = model.dt();
     let every = ((SAMPLE / dt).round() as usize).max(1);
     let total = RUN_IN + AFTER;
@@ -116,13 +160,19 @@ pub fn run_speed(model: &mut FullModel, prep: &Prepared, surface: Surface, shape
             o = model.step(&mut s, &road, &ctl);
         }
         if k % 500 == 0 && !s.is_finite() {
-            return Err(Error::Model(format!("the full model diverged in the cleat run at {:.1} km/h: reduce --dt", speed * 3.6)));
+            return Err(Error::Model(format!(
+                "the full model diverged in the cleat run at {:.1} km/h: reduce --dt",
+                speed * 3.6
+            )));
         }
         let crate::full::Output { fx, fz, my, .. } = o;
         let t = s.t - RUN_IN;
         let rel = match surface {
             Surface::Flat => cleat_pos - s.center[0],
-            Surface::Drum { radius, angular_velocity } => cleat_pos - radius * angular_velocity * s.t,
+            Surface::Drum {
+                radius,
+                angular_velocity,
+            } => cleat_pos - radius * angular_velocity * s.t,
         };
         if (-2.0 * BEFORE..-BEFORE).contains(&t) {
             sx += fx;
@@ -133,7 +183,12 @@ pub fn run_speed(model: &mut FullModel, prep: &Prepared, surface: Surface, shape
         samples.push([t, fx, fz, my, rel, s.omega]);
     }
     let c = cnt.max(1) as f64;
-    Ok(CleatRun { speed, samples, steady: [sx / c, sz / c], rolling_radius: speed / (sw / c) })
+    Ok(CleatRun {
+        speed,
+        samples,
+        steady: [sx / c, sz / c],
+        rolling_radius: speed / (sw / c),
+    })
 }
 
 impl CleatRun {
@@ -141,50 +196,87 @@ impl CleatRun {
     /// wheel centre. Rectangular window (the response is a decaying transient), zero-padded.
     #[must_use]
     pub fn analyse(&self) -> CleatAnalysis {
-        let win: Vec<&[f64; 6]> = self.samples.iter().filter(|r| r[0] >= -BEFORE && r[0] <= AFTER).collect();
+        let win: Vec<&[f64; 6]> = self
+            .samples
+            .iter()
+            .filter(|r| r[0] >= -BEFORE && r[0] <= AFTER)
+            .collect();
         let fx: Vec<f64> = win.iter().map(|r| r[1]).collect();
         let fz: Vec<f64> = win.iter().map(|r| r[2]).collect();
-        let dt = if win.len() > 1 { win[1][0] - win[0][0] } else { SAMPLE };
+        let dt = if win.len() > 1 {
+            win[1][0] - win[0][0]
+        } else {
+            SAMPLE
+        };
         let fz_spectrum = signal::amplitude_spectrum(&fz, dt, Window::Rectangular, Some(1 << 16));
         let fx_spectrum = signal::amplitude_spectrum(&fx, dt, Window::Rectangular, Some(1 << 16));
         let fz_peaks = signal::find_peaks(&fz_spectrum, 15.0, 150.0, 5, 0.3);
         let fx_peaks = signal::find_peaks(&fx_spectrum, 15.0, 150.0, 5, 0.3);
         let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
-        CleatAnalysis { extremes: [mx(&fz), mn(&fz), mx(&fx), mn(&fx)], fz_spectrum, fx_spectrum, fz_peaks, fx_peaks }
+        CleatAnalysis {
+            extremes: [mx(&fz), mn(&fz), mx(&fx), mn(&fx)],
+            fz_spectrum,
+            fx_spectrum,
+            fz_peaks,
+            fx_peaks,
+        }
     }
 
     /// The band-passed Fx-Fz orbit over the passage window and its direction.
     ///
     /// # Errors
     /// Bad band edges.
-    pub fn orbit(&self, lo: f64, hi: f64) -> Result<(Vec<(f64, f64)>, Rotation, f64)> {
-        let win: Vec<&[f64; 6]> = self.samples.iter().filter(|r| r[0] >= -BEFORE && r[0] <= AFTER).collect();
-        let dt = if win.len() > 1 { win[1][0] - win[0][0] } else { SAMPLE };
+    pub fn orbit(&self, lo: f64, hi: f64) -> Result<Orbit> {
+        let win: Vec<&[f64; 6]> = self
+            .samples
+            .iter()
+            .filter(|r| r[0] >= -BEFORE && r[0] <= AFTER)
+            .collect();
+        let dt = if win.len() > 1 {
+            win[1][0] - win[0][0]
+        } else {
+            SAMPLE
+        };
         let fx: Vec<f64> = win.iter().map(|r| r[1]).collect();
         let fz: Vec<f64> = win.iter().map(|r| r[2]).collect();
         let bx = signal::bandpass(&fx, dt, lo, hi, 4).map_err(|e| Error::option("--orbit", e))?;
         let bz = signal::bandpass(&fz, dt, lo, hi, 4).map_err(|e| Error::option("--orbit", e))?;
         // Skip the first 10 ms of the window, before the cleat touches.
         let start = (0.05 / dt) as usize;
-        let (rot, ratio) = signal::orbit_rotation(&bx[start.min(bx.len())..], &bz[start.min(bz.len())..]);
+        let (rot, ratio) =
+            signal::orbit_rotation(&bx[start.min(bx.len())..], &bz[start.min(bz.len())..]);
         Ok((bx.into_iter().zip(bz).collect(), rot, ratio))
     }
 }
 
 fn peaks_json(p: &[Peak]) -> Value {
-    json!(p.iter().map(|k| json!({"frequency_hz": k.frequency_hz, "amplitude_n": k.amplitude})).collect::<Vec<_>>())
+    json!(
+        p.iter()
+            .map(|k| json!({"frequency_hz": k.frequency_hz, "amplitude_n": k.amplitude}))
+            .collect::<Vec<_>>()
+    )
 }
 
 fn peaks_text(p: &[Peak]) -> String {
-    p.iter().map(|k| format!("{:.1} Hz ({:.0} N)", k.frequency_hz, k.amplitude)).collect::<Vec<_>>().join(", ")
+    p.iter()
+        .map(|k| format!("{:.1} Hz ({:.0} N)", k.frequency_hz, k.amplitude))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn parse_range(opt: &str, text: &str, parts: usize) -> Result<Vec<f64>> {
-    let v: std::result::Result<Vec<f64>, _> = text.split(':').map(str::trim).map(str::parse::<f64>).collect();
+    let v: std::result::Result<Vec<f64>, _> = text
+        .split(':')
+        .map(str::trim)
+        .map(str::parse::<f64>)
+        .collect();
     match v {
         Ok(v) if v.len() == parts && v.iter().all(|x| x.is_finite()) => Ok(v),
-        _ => Err(Error::option(opt, format!("{text:?}: expected {parts} numbers separated by ':'"))),
+        _ => Err(Error::option(
+            opt,
+            format!("{text:?}: expected {parts} numbers separated by ':'"),
+        )),
     }
 }
 
@@ -212,24 +304,48 @@ pub fn rigid_belt_prediction(model: &FullModel, footprint_stiffness: f64) -> Opt
 /// Bad size or an unreadable CSV profile.
 pub fn shape(args: &CleatArgs) -> Result<CleatShape> {
     if let Some(path) = &args.cleat_csv {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.clone(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.clone(),
+            source,
+        })?;
         let mut pts = Vec::new();
-        let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(text.as_bytes());
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
         for (i, rec) in rdr.records().enumerate() {
-            let rec = rec.map_err(|e| Error::field(&path.display().to_string(), format!("row {}", i + 1), e))?;
+            let rec = rec.map_err(|e| {
+                Error::field(&path.display().to_string(), format!("row {}", i + 1), e)
+            })?;
             let get = |k: usize| -> Result<f64> {
                 rec.get(k)
                     .and_then(|v| v.trim().parse::<f64>().ok())
-                    .ok_or_else(|| Error::field(&path.display().to_string(), format!("row {} column {}", i + 1, k + 1), "not a number"))
+                    .ok_or_else(|| {
+                        Error::field(
+                            &path.display().to_string(),
+                            format!("row {} column {}", i + 1, k + 1),
+                            "not a number",
+                        )
+                    })
             };
             pts.push((get(0)?, get(1)?));
         }
         return Ok(CleatShape::Sampled(pts));
     }
-    let size = units::parse_or_si(&args.cleat_size, Dimension::Length).map_err(|e| Error::option("--cleat-size", e))?;
+    let size = units::parse_or_si(&args.cleat_size, Dimension::Length)
+        .map_err(|e| Error::option("--cleat-size", e))?;
     Ok(match args.profile {
         CleatProfileArg::Semicircular => CleatShape::Semicircular { radius: size },
-        CleatProfileArg::Rectangular => CleatShape::Rectangular { height: size, width: size },
+        CleatProfileArg::Rectangular => CleatShape::Rectangular {
+            height: size,
+            width: size,
+        },
+        CleatProfileArg::Trapezoidal => CleatShape::Trapezoidal {
+            height: size,
+            top_width: units::parse_or_si(&args.top_width, Dimension::Length)
+                .map_err(|e| Error::option("--top-width", e))?,
+            bottom_width: units::parse_or_si(&args.bottom_width, Dimension::Length)
+                .map_err(|e| Error::option("--bottom-width", e))?,
+        },
     })
 }
 
@@ -239,29 +355,45 @@ pub fn shape(args: &CleatArgs) -> Result<CleatShape> {
 /// Setup errors, an impossible preload, divergence, bad options, a write error.
 #[allow(clippy::too_many_lines)]
 pub fn run(args: &CleatArgs) -> Result<()> {
-    let out = Out { json: args.rig.common.json };
+    let out = Out {
+        json: args.rig.common.json,
+    };
     let speeds: Vec<f64> = match &args.sweep {
         Some(text) => {
             let v = parse_range("--sweep", text, 3)?;
             if !(v[0] > 0.0 && v[1] >= v[0] && v[2] > 0.0) {
-                return Err(Error::option("--sweep", "need 0 < START <= END and STEP > 0"));
+                return Err(Error::option(
+                    "--sweep",
+                    "need 0 < START <= END and STEP > 0",
+                ));
             }
             let n = ((v[1] - v[0]) / v[2]).floor() as usize + 1;
             (0..n).map(|i| v[0] + i as f64 * v[2]).collect()
         }
         None => vec![args.speed_kmh],
     };
-    if speeds.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 200.0)) {
+    if speeds
+        .iter()
+        .any(|v| !(v.is_finite() && *v > 0.0 && *v <= 200.0))
+    {
         return Err(Error::option("--speed-kmh", "must be in (0, 200] km/h"));
     }
-    let orbit = args.orbit.as_deref().map(|t| parse_range("--orbit", t, 2)).transpose()?;
+    let orbit = args
+        .orbit
+        .as_deref()
+        .map(|t| parse_range("--orbit", t, 2))
+        .transpose()?;
     let surface = match &args.drum_radius {
         Some(t) => {
-            let r = units::parse_or_si(t, Dimension::Length).map_err(|e| Error::option("--drum-radius", e))?;
+            let r = units::parse_or_si(t, Dimension::Length)
+                .map_err(|e| Error::option("--drum-radius", e))?;
             if !(r.is_finite() && r > 0.5) {
                 return Err(Error::option("--drum-radius", "must be > 0.5 m"));
             }
-            Surface::Drum { radius: r, angular_velocity: 0.0 }
+            Surface::Drum {
+                radius: r,
+                angular_velocity: 0.0,
+            }
         }
         None => Surface::Flat,
     };
@@ -296,7 +428,14 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         pb.inc(1);
     }
     pb.finish_and_clear();
-    let mut t = Table::new(&["speed (km/h)", "Fz peaks 15-150 Hz", "Fx peaks 15-150 Hz", "Fz max/min (N)", "Fx max/min (N)", "rolling radius (mm)"]);
+    let mut t = Table::new(&[
+        "speed (km/h)",
+        "Fz peaks 15-150 Hz",
+        "Fx peaks 15-150 Hz",
+        "Fz max/min (N)",
+        "Fx max/min (N)",
+        "rolling radius (mm)",
+    ]);
     let mut js = Vec::new();
     let mut analyses = Vec::new();
     for r in &runs {
@@ -319,8 +458,11 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         });
         if let (Some(o), Some(obj)) = (&orbit, j.as_object_mut()) {
             let (_, rot, ratio) = r.orbit(o[0], o[1])?;
-            obj.insert("orbit".into(), json!({"band_hz": o, "rotation": format!("{rot:?}"), "signed_area_ratio": ratio,
-                "against_rolling": rot == Rotation::CounterClockwise}));
+            obj.insert(
+                "orbit".into(),
+                json!({"band_hz": o, "rotation": format!("{rot:?}"), "signed_area_ratio": ratio,
+                "against_rolling": rot == Rotation::CounterClockwise}),
+            );
         }
         js.push(j);
         analyses.push(a);
@@ -330,7 +472,9 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         for r in &runs {
             let (_, rot, ratio) = r.orbit(o[0], o[1])?;
             let sense = match rot {
-                Rotation::CounterClockwise => "counter-clockwise: against the rolling direction (the wheel rolls clockwise with x right, z up)",
+                Rotation::CounterClockwise => {
+                    "counter-clockwise: against the rolling direction (the wheel rolls clockwise with x right, z up)"
+                }
                 Rotation::Clockwise => "clockwise: with the rolling direction",
                 Rotation::None => "no clear rotation",
             };
@@ -357,60 +501,126 @@ pub fn run(args: &CleatArgs) -> Result<()> {
                 h
             })
             .collect();
-        let named: Vec<(String, &super::History)> = runs.iter().zip(&hs).map(|(r, h)| (format!("{:.0}", r.speed * 3.6), h)).collect();
+        let named: Vec<(String, &super::History)> = runs
+            .iter()
+            .zip(&hs)
+            .map(|(r, h)| (format!("{:.0}", r.speed * 3.6), h))
+            .collect();
         super::write_csv(path, "cleat", &named)?;
     }
     if let Some(path) = &args.rig.common.plot {
         if runs.len() == 1 {
             let r = &runs[0];
-            let sel = |k: usize| r.samples.iter().filter(|s| s[0] >= -BEFORE && s[0] <= AFTER).map(|s| (s[0], s[k])).collect::<Vec<_>>();
-            plot::line_chart(path, &Chart {
-                title: format!("Cleat at {:.0} km/h, {} (Figs. 13/14)", r.speed * 3.6, rig.tire.name),
-                x_label: "time from the cleat under the wheel centre (s)".into(),
-                y_label: "spindle force (N)".into(),
-                series: vec![Series::new("Fz, full model", sel(2), Style::Line), Series::new("Fx, full model", sel(1), Style::Line)],
-            })?;
+            let sel = |k: usize| {
+                r.samples
+                    .iter()
+                    .filter(|s| s[0] >= -BEFORE && s[0] <= AFTER)
+                    .map(|s| (s[0], s[k]))
+                    .collect::<Vec<_>>()
+            };
+            plot::line_chart(
+                path,
+                &Chart {
+                    title: format!(
+                        "Cleat at {:.0} km/h, {} (Figs. 13/14)",
+                        r.speed * 3.6,
+                        rig.tire.name
+                    ),
+                    x_label: "time from the cleat under the wheel centre (s)".into(),
+                    y_label: "spindle force (N)".into(),
+                    series: vec![
+                        Series::new("Fz, full model", sel(2), Style::Line),
+                        Series::new("Fx, full model", sel(1), Style::Line),
+                    ],
+                },
+            )?;
             let a = &analyses[0];
-            let band = |sp: &signal::Spectrum| sp.frequency_hz.iter().zip(&sp.amplitude).filter(|(f, _)| **f <= 200.0).map(|(f, a)| (*f, *a)).collect::<Vec<_>>();
-            plot::line_chart(&sibling(path, "-spectrum"), &Chart {
-                title: format!("Spectra over the cleat passage at {:.0} km/h, {}", r.speed * 3.6, rig.tire.name),
-                x_label: "frequency (Hz)".into(),
-                y_label: "amplitude (N)".into(),
-                series: vec![Series::new("Fz, full model", band(&a.fz_spectrum), Style::Line), Series::new("Fx, full model", band(&a.fx_spectrum), Style::Line)],
-            })?;
+            let band = |sp: &signal::Spectrum| {
+                sp.frequency_hz
+                    .iter()
+                    .zip(&sp.amplitude)
+                    .filter(|(f, _)| **f <= 200.0)
+                    .map(|(f, a)| (*f, *a))
+                    .collect::<Vec<_>>()
+            };
+            plot::line_chart(
+                &sibling(path, "-spectrum"),
+                &Chart {
+                    title: format!(
+                        "Spectra over the cleat passage at {:.0} km/h, {}",
+                        r.speed * 3.6,
+                        rig.tire.name
+                    ),
+                    x_label: "frequency (Hz)".into(),
+                    y_label: "amplitude (N)".into(),
+                    series: vec![
+                        Series::new("Fz, full model", band(&a.fz_spectrum), Style::Line),
+                        Series::new("Fx, full model", band(&a.fx_spectrum), Style::Line),
+                    ],
+                },
+            )?;
         } else {
             for (k, name, suffix) in [(2usize, "Fz", ""), (1, "Fx", "-fx")] {
                 let series = runs
                     .iter()
                     .zip(&analyses)
                     .map(|(r, a)| {
-                        let sp = if k == 2 { &a.fz_spectrum } else { &a.fx_spectrum };
+                        let sp = if k == 2 {
+                            &a.fz_spectrum
+                        } else {
+                            &a.fx_spectrum
+                        };
                         Series::new(
                             format!("{:.0} km/h", r.speed * 3.6),
-                            sp.frequency_hz.iter().zip(&sp.amplitude).filter(|(f, _)| **f >= 10.0 && **f <= 150.0).map(|(f, a)| (*f, *a)).collect(),
+                            sp.frequency_hz
+                                .iter()
+                                .zip(&sp.amplitude)
+                                .filter(|(f, _)| **f >= 10.0 && **f <= 150.0)
+                                .map(|(f, a)| (*f, *a))
+                                .collect(),
                             Style::Line,
                         )
                     })
                     .collect();
-                plot::line_chart(&sibling(path, suffix), &Chart {
-                    title: format!("{name} spectrum against speed (Fig. 17 waterfall), {}", rig.tire.name),
-                    x_label: "frequency (Hz)".into(),
-                    y_label: format!("{name} amplitude (N)"),
-                    series,
-                })?;
+                plot::line_chart(
+                    &sibling(path, suffix),
+                    &Chart {
+                        title: format!(
+                            "{name} spectrum against speed (Fig. 17 waterfall), {}",
+                            rig.tire.name
+                        ),
+                        x_label: "frequency (Hz)".into(),
+                        y_label: format!("{name} amplitude (N)"),
+                        series,
+                    },
+                )?;
             }
         }
         if let Some(o) = &orbit {
             let series = runs
                 .iter()
-                .map(|r| r.orbit(o[0], o[1]).map(|(pts, rot, _)| Series::new(format!("{:.0} km/h ({rot:?})", r.speed * 3.6), pts, Style::Line)))
+                .map(|r| {
+                    r.orbit(o[0], o[1]).map(|(pts, rot, _)| {
+                        Series::new(
+                            format!("{:.0} km/h ({rot:?})", r.speed * 3.6),
+                            pts,
+                            Style::Line,
+                        )
+                    })
+                })
                 .collect::<Result<Vec<_>>>()?;
-            plot::line_chart(&sibling(path, "-orbit"), &Chart {
-                title: format!("{}-{} Hz band-passed force orbit (Fig. 18), {}", o[0], o[1], rig.tire.name),
-                x_label: "Fx (N)".into(),
-                y_label: "Fz (N)".into(),
-                series,
-            })?;
+            plot::line_chart(
+                &sibling(path, "-orbit"),
+                &Chart {
+                    title: format!(
+                        "{}-{} Hz band-passed force orbit (Fig. 18), {}",
+                        o[0], o[1], rig.tire.name
+                    ),
+                    x_label: "Fx (N)".into(),
+                    y_label: "Fz (N)".into(),
+                    series,
+                },
+            )?;
         }
     }
     Ok(())

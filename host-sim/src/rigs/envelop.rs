@@ -8,7 +8,9 @@
 use super::settle::{self, RELAX};
 use crate::cli::EnvelopArgs;
 use crate::error::{Error, Result};
-use crate::full::{Cleat, CleatShape, Control, FullModel, ModelOptions, Road, Spin, Spindle, Surface};
+use crate::full::{
+    Cleat, CleatShape, Control, FullModel, ModelOptions, Road, Spin, Spindle, Surface,
+};
 use crate::output::{Out, Table};
 use crate::plot::{self, Chart, Series, Style};
 use crate::units::{self, Dimension};
@@ -67,10 +69,28 @@ impl Envelopment {
             })
             .collect();
         let peak_ratio = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let centre: Vec<f64> = self.x.iter().zip(&r).filter(|(x, _)| x.abs() < 2e-3).map(|(_, v)| *v).collect();
+        let centre: Vec<f64> = self
+            .x
+            .iter()
+            .zip(&r)
+            .filter(|(x, _)| x.abs() < 2e-3)
+            .map(|(_, v)| *v)
+            .collect();
         let centre_ratio = centre.iter().sum::<f64>() / centre.len().max(1) as f64;
-        let before = self.x.iter().zip(&r).filter(|(x, _)| **x < -2e-3).map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
-        let after = self.x.iter().zip(&r).filter(|(x, _)| **x > 2e-3).map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
+        let before = self
+            .x
+            .iter()
+            .zip(&r)
+            .filter(|(x, _)| **x < -2e-3)
+            .map(|(_, v)| *v)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let after = self
+            .x
+            .iter()
+            .zip(&r)
+            .filter(|(x, _)| **x > 2e-3)
+            .map(|(_, v)| *v)
+            .fold(f64::NEG_INFINITY, f64::max);
         EnvelopmentMetrics {
             peak_ratio,
             centre_ratio,
@@ -90,7 +110,13 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
     let xc = x0 + APPROACH;
     let road = Road {
         surface: Surface::Flat,
-        cleat: Some(Cleat::new(&CleatShape::Rectangular { height: h, width: h }, xc)?),
+        cleat: Some(Cleat::new(
+            &CleatShape::Rectangular {
+                height: h,
+                width: h,
+            },
+            xc,
+        )?),
     };
     let re = model.params.unloaded_radius - deflection / 3.0;
     let omega = speed / re;
@@ -100,7 +126,11 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
         let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
         *v = [speed + omega * rz, -omega * rx];
     }
-    let ctl = Control { spindle: Spindle::Velocity([speed, 0.0]), spin: Spin::Free { torque: 0.0 }, relax: RELAX };
+    let ctl = Control {
+        spindle: Spindle::Velocity([speed, 0.0]),
+        spin: Spin::Free { torque: 0.0 },
+        relax: RELAX,
+    };
     let nbins = (2.0 * APPROACH / BIN).round() as usize;
     let mut x = Vec::with_capacity(nbins);
     let mut fz = Vec::with_capacity(nbins);
@@ -116,7 +146,9 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
         if s.center[0] >= next {
             if !s.is_finite() {
                 pb.finish_and_clear();
-                return Err(Error::Model("the full model diverged in the envelopment run: reduce --dt".into()));
+                return Err(Error::Model(
+                    "the full model diverged in the envelopment run: reduce --dt".into(),
+                ));
             }
             x.push(s.center[0] - 0.5 * BIN - xc);
             fz.push(sum_z / count as f64);
@@ -129,7 +161,14 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
         }
     }
     pb.finish_and_clear();
-    Ok(Envelopment { preload, fz0: o.fz, deflection, x, fz, fx })
+    Ok(Envelopment {
+        preload,
+        fz0: o.fz,
+        deflection,
+        x,
+        fz,
+        fx,
+    })
 }
 
 /// Runs `ringtire envelop`.
@@ -137,13 +176,19 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
 /// # Errors
 /// Setup errors, an impossible preload, divergence, a write error.
 pub fn run(args: &EnvelopArgs) -> Result<()> {
-    let out = Out { json: args.rig.common.json };
-    let h = units::parse_or_si(&args.cleat, Dimension::Length).map_err(|e| Error::option("--cleat", e))?;
+    let out = Out {
+        json: args.rig.common.json,
+    };
+    let h = units::parse_or_si(&args.cleat, Dimension::Length)
+        .map_err(|e| Error::option("--cleat", e))?;
     if !(h.is_finite() && h > 0.0) {
         return Err(Error::option("--cleat", "must be > 0"));
     }
     if !(args.speed.is_finite() && args.speed > 0.0 && args.speed <= 5.0) {
-        return Err(Error::option("--speed", "must be in (0, 5] m/s for a quasistatic run"));
+        return Err(Error::option(
+            "--speed",
+            "must be in (0, 5] m/s for a quasistatic run",
+        ));
     }
     if args.preloads.is_empty() || args.preloads.iter().any(|p| !(p.is_finite() && *p > 0.0)) {
         return Err(Error::option("--preloads", "give one or more loads > 0 N"));
@@ -157,7 +202,14 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
     for &p in &args.preloads {
         curves.push(run_one(&mut rig.model, p, h, args.speed)?);
     }
-    let mut t = Table::new(&["preload (N)", "deflection (mm)", "peak Fz (N)", "peak ratio", "ratio at centre", "local minimum at centre"]);
+    let mut t = Table::new(&[
+        "preload (N)",
+        "deflection (mm)",
+        "peak Fz (N)",
+        "peak ratio",
+        "ratio at centre",
+        "local minimum at centre",
+    ]);
     let mut js = Vec::new();
     for c in &curves {
         let m = c.metrics();
@@ -177,34 +229,54 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
     }
     out.human(&t.render());
     out.human("paper (Figs. 10, 11): above 180 % at 2670 N; a local minimum with the cleat at the centre from 6230 N; near 100 % at high load");
-    out.json(&json!({ "tire": rig.tire.name, "cleat_m": h, "speed_m_s": args.speed, "preloads": js }));
+    out.json(
+        &json!({ "tire": rig.tire.name, "cleat_m": h, "speed_m_s": args.speed, "preloads": js }),
+    );
     if let Some(path) = &args.rig.csv {
         let hs: Vec<super::History> = curves
             .iter()
             .map(|c| {
                 let mut hh = super::History::new(&["x_wheel_minus_cleat_m", "fz_over_preload"]);
-                hh.rows = c
-                    .x
-                    .iter()
-                    .zip(&c.fz)
-                    .zip(&c.fx)
-                    .map(|((x, z), fx)| vec![(x + APPROACH) / args.speed, *fx, *z, 0.0, *x, z / c.fz0])
-                    .collect();
+                hh.rows =
+                    c.x.iter()
+                        .zip(&c.fz)
+                        .zip(&c.fx)
+                        .map(|((x, z), fx)| {
+                            vec![(x + APPROACH) / args.speed, *fx, *z, 0.0, *x, z / c.fz0]
+                        })
+                        .collect();
                 hh
             })
             .collect();
-        let runs: Vec<(String, &super::History)> = curves.iter().zip(&hs).map(|(c, hh)| (format!("{:.0}", c.preload), hh)).collect();
+        let runs: Vec<(String, &super::History)> = curves
+            .iter()
+            .zip(&hs)
+            .map(|(c, hh)| (format!("{:.0}", c.preload), hh))
+            .collect();
         super::write_csv(path, "envelop", &runs)?;
     }
     if let Some(path) = &args.rig.common.plot {
         let series = curves
             .iter()
-            .map(|c| Series::new(format!("{:.0} N", c.preload), c.x.iter().zip(c.ratio()).map(|(x, r)| (x * 1e3, r)).collect(), Style::Line))
+            .map(|c| {
+                Series::new(
+                    format!("{:.0} N", c.preload),
+                    c.x.iter()
+                        .zip(c.ratio())
+                        .map(|(x, r)| (x * 1e3, r))
+                        .collect(),
+                    Style::Line,
+                )
+            })
             .collect();
         plot::line_chart(
             path,
             &Chart {
-                title: format!("Quasistatic envelopment of a {} mm cleat, {} (Fig. 11)", h * 1e3, rig.tire.name),
+                title: format!(
+                    "Quasistatic envelopment of a {} mm cleat, {} (Fig. 11)",
+                    h * 1e3,
+                    rig.tire.name
+                ),
                 x_label: "wheel centre minus cleat position (mm)".into(),
                 y_label: "Fz / preload (-)".into(),
                 series,
@@ -212,12 +284,22 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
         )?;
         let series = curves
             .iter()
-            .map(|c| Series::new(format!("{:.0} N", c.preload), c.x.iter().zip(&c.fz).map(|(x, f)| (x * 1e3, *f)).collect(), Style::Line))
+            .map(|c| {
+                Series::new(
+                    format!("{:.0} N", c.preload),
+                    c.x.iter().zip(&c.fz).map(|(x, f)| (x * 1e3, *f)).collect(),
+                    Style::Line,
+                )
+            })
             .collect();
         plot::line_chart(
             &sibling(path, "-force"),
             &Chart {
-                title: format!("Quasistatic envelopment of a {} mm cleat, {} (Fig. 10)", h * 1e3, rig.tire.name),
+                title: format!(
+                    "Quasistatic envelopment of a {} mm cleat, {} (Fig. 10)",
+                    h * 1e3,
+                    rig.tire.name
+                ),
                 x_label: "wheel centre minus cleat position (mm)".into(),
                 y_label: "vertical force Fz (N)".into(),
                 series,
@@ -230,7 +312,13 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
 /// `dir/name.svg` → `dir/name<suffix>.svg`.
 #[must_use]
 pub fn sibling(path: &std::path::Path, suffix: &str) -> std::path::PathBuf {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let ext = path.extension().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "svg".into());
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "svg".into());
     path.with_file_name(format!("{stem}{suffix}.{ext}"))
 }

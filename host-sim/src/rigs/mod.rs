@@ -74,7 +74,12 @@ pub fn write_csv(path: &Path, rig: &str, runs: &[(String, &History)]) -> Result<
         source: std::io::Error::other(e.to_string()),
     };
     let extra = runs.first().map(|r| r.1.extra.clone()).unwrap_or_default();
-    let mut header = vec!["time_s".to_owned(), "fx_n".into(), "fz_n".into(), "my_nm".into()];
+    let mut header = vec![
+        "time_s".to_owned(),
+        "fx_n".into(),
+        "fz_n".into(),
+        "my_nm".into(),
+    ];
     header.extend(extra);
     if runs.len() > 1 {
         header.push("run".into());
@@ -104,7 +109,9 @@ pub fn write_csv(path: &Path, rig: &str, runs: &[(String, &History)]) -> Result<
 #[must_use]
 pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg:>12} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+    ) {
         pb.set_style(style.progress_chars("=> "));
     }
     pb.set_message(what.to_owned());

@@ -8,6 +8,8 @@
 //! number, and the spectrum of that complex amplitude shows the two branches of Eq. 8 as its
 //! positive and negative peaks (the convention `w = A·exp(i(n·φ + ω·t))`).
 
+#![allow(clippy::needless_range_loop)] // per-wave-number arrays are indexed together
+
 use super::settle::RELAX;
 use crate::cli::ModalArgs;
 use crate::error::{Error, Result};
@@ -58,14 +60,24 @@ pub fn standing(model: &mut FullModel, ring: &Ring, max: u32) -> Vec<ModalResult
 ///
 /// # Errors
 /// Divergence, or no peak found for a branch.
-pub fn rotating(model: &mut FullModel, ring: &Ring, spin_hz: f64, max: u32, duration: f64) -> Result<(Vec<ModalResult>, Vec<[f64; 4]>)> {
+pub fn rotating(
+    model: &mut FullModel,
+    ring: &Ring,
+    spin_hz: f64,
+    max: u32,
+    duration: f64,
+) -> Result<(Vec<ModalResult>, Vec<[f64; 4]>)> {
     let omega = hz_to_rad_s(spin_hz);
     let road = Road::flat();
     let r = model.params.belt_radius;
     // Far above the road: no contact.
     let c = [0.0, 10.0];
     let mut s = model.initial_state(c, [0.0, 0.0], omega);
-    let settle_ctl = Control { spindle: Spindle::Fixed, spin: Spin::Prescribed, relax: RELAX };
+    let settle_ctl = Control {
+        spindle: Spindle::Fixed,
+        spin: Spin::Prescribed,
+        relax: RELAX,
+    };
     let dt = model.dt();
     for _ in 0..(0.1 / dt).round() as usize {
         model.step(&mut s, &road, &settle_ctl);
@@ -73,7 +85,11 @@ pub fn rotating(model: &mut FullModel, ring: &Ring, spin_hz: f64, max: u32, dura
     // Strike one node radially and tangentially.
     s.vel[0][0] += 0.05;
     s.vel[0][1] += 0.1;
-    let ctl = Control { spindle: Spindle::Fixed, spin: Spin::Prescribed, relax: 0.0 };
+    let ctl = Control {
+        spindle: Spindle::Fixed,
+        spin: Spin::Prescribed,
+        relax: 0.0,
+    };
     let every = ((1e-4 / dt).round() as usize).max(1);
     let ts = dt * every as f64;
     let samples = (duration / ts).round() as usize;
@@ -90,7 +106,9 @@ pub fn rotating(model: &mut FullModel, ring: &Ring, spin_hz: f64, max: u32, dura
             pb.set_position(k as u64);
             if !s.is_finite() {
                 pb.finish_and_clear();
-                return Err(Error::Model("the full model diverged in the modal run: reduce --dt".into()));
+                return Err(Error::Model(
+                    "the full model diverged in the modal run: reduce --dt".into(),
+                ));
             }
         }
         let crate::full::Output { fx, fz, my, .. } = o;
@@ -122,20 +140,35 @@ pub fn rotating(model: &mut FullModel, ring: &Ring, spin_hz: f64, max: u32, dura
         let df = 1.0 / (len as f64 * ts);
         let mag: Vec<f64> = buf.iter().map(|c| c.norm()).collect();
         let f_still = ring.mode_frequency_hz(n as u32);
-        let br = dispersion::fixed_frame(ring, n as f64, omega).map_err(|e| Error::Model(e.to_string()))?;
-        for (name, reference, sign) in [("plus", rad_s_to_hz(br.plus), 1.0), ("minus", rad_s_to_hz(br.minus), -1.0)] {
+        let br = dispersion::fixed_frame(ring, n as f64, omega)
+            .map_err(|e| Error::Model(e.to_string()))?;
+        for (name, reference, sign) in [
+            ("plus", rad_s_to_hz(br.plus), 1.0),
+            ("minus", rad_s_to_hz(br.minus), -1.0),
+        ] {
             // Search |f| in [0.5, 1.5]·f_still on the side of the branch's sign.
             let lo = ((0.5 * f_still) / df).floor() as usize;
             let hi = ((1.5 * f_still) / df).ceil() as usize;
             let idx = |k: usize| if sign > 0.0 { k } else { len - k };
-            let best = (lo.max(1)..hi.min(len / 2)).max_by(|&a, &b| mag[idx(a)].total_cmp(&mag[idx(b)]));
+            let best =
+                (lo.max(1)..hi.min(len / 2)).max_by(|&a, &b| mag[idx(a)].total_cmp(&mag[idx(b)]));
             let Some(k) = best else {
-                return Err(Error::Model(format!("modal: no peak for n = {n}, branch {name}")));
+                return Err(Error::Model(format!(
+                    "modal: no peak for n = {n}, branch {name}"
+                )));
             };
             // Parabolic refinement on the log magnitude.
-            let (a, b, cc) = (mag[idx(k - 1)].max(1e-300).ln(), mag[idx(k)].max(1e-300).ln(), mag[idx(k + 1)].max(1e-300).ln());
+            let (a, b, cc) = (
+                mag[idx(k - 1)].max(1e-300).ln(),
+                mag[idx(k)].max(1e-300).ln(),
+                mag[idx(k + 1)].max(1e-300).ln(),
+            );
             let den = a - 2.0 * b + cc;
-            let off = if den.abs() > 0.0 { 0.5 * (a - cc) / den } else { 0.0 };
+            let off = if den.abs() > 0.0 {
+                0.5 * (a - cc) / den
+            } else {
+                0.0
+            };
             let f = sign * (k as f64 + off.clamp(-0.5, 0.5)) * df;
             results.push(ModalResult {
                 wave_number: n as u32,
@@ -165,7 +198,9 @@ fn result_json(r: &ModalResult) -> Value {
 /// # Errors
 /// Setup errors, divergence, a write error.
 pub fn run(args: &ModalArgs) -> Result<()> {
-    let out = Out { json: args.rig.common.json };
+    let out = Out {
+        json: args.rig.common.json,
+    };
     if !(args.spin_hz.is_finite() && args.spin_hz >= 0.0) {
         return Err(Error::option("--spin-hz", "must be finite and >= 0"));
     }
@@ -173,24 +208,58 @@ pub fn run(args: &ModalArgs) -> Result<()> {
         return Err(Error::option("--duration", "must be at least 0.2 s"));
     }
     let rotating_run = args.spin_hz > 0.0;
-    let mut rig = super::setup(&args.rig, ModelOptions { damping: !rotating_run, ..ModelOptions::default() })?;
-    let ring = Ring::new(rig.model.params.ring, Formulation::Consistent).map_err(|e| Error::Model(e.to_string()))?;
+    let mut rig = super::setup(
+        &args.rig,
+        ModelOptions {
+            damping: !rotating_run,
+            ..ModelOptions::default()
+        },
+    )?;
+    let ring = Ring::new(rig.model.params.ring, Formulation::Consistent)
+        .map_err(|e| Error::Model(e.to_string()))?;
     out.human(&format!(
         "modal rig, {} ({}): full model, N_s = {}, dt = {:.1} us, fixed spindle, unloaded",
-        rig.tire.name, rig.tire.file, rig.model.params.segments, rig.model.dt() * 1e6
+        rig.tire.name,
+        rig.tire.file,
+        rig.model.params.segments,
+        rig.model.dt() * 1e6
     ));
     let (results, hist) = if rotating_run {
         out.human(&format!(
             "rotating at {} Hz: impulse response over {} s, fixed-frame spectra of each wave number (damping off), against Eq. 8",
             args.spin_hz, args.duration
         ));
-        rotating(&mut rig.model, &ring, args.spin_hz, args.max_wave_number, args.duration)?
+        rotating(
+            &mut rig.model,
+            &ring,
+            args.spin_hz,
+            args.max_wave_number,
+            args.duration,
+        )?
     } else {
         out.human("non-rotating: linearised eigenanalysis, against the consistent ring formula (Eq. 3 consistent form, Eq. 10)");
-        (standing(&mut rig.model, &ring, args.max_wave_number), Vec::new())
+        (
+            standing(&mut rig.model, &ring, args.max_wave_number),
+            Vec::new(),
+        )
     };
-    let file_damping = |n: u32| rig.tire.modes.iter().find(|m| m.wave_number == n).and_then(|m| m.damping_ratio);
-    let mut t = Table::new(&["n", "mode", "branch", "full model (Hz)", "ring formula (Hz)", "error (%)", "damping (%)", "tire file (%)"]);
+    let file_damping = |n: u32| {
+        rig.tire
+            .modes
+            .iter()
+            .find(|m| m.wave_number == n)
+            .and_then(|m| m.damping_ratio)
+    };
+    let mut t = Table::new(&[
+        "n",
+        "mode",
+        "branch",
+        "full model (Hz)",
+        "ring formula (Hz)",
+        "error (%)",
+        "damping (%)",
+        "tire file (%)",
+    ]);
     for r in &results {
         let label = match r.wave_number {
             0 => "torsion".to_owned(),
@@ -204,8 +273,11 @@ pub fn run(args: &ModalArgs) -> Result<()> {
             format!("{:.2}", r.frequency_hz),
             format!("{:.2}", r.reference_hz),
             format!("{:+.2}", 100.0 * (r.frequency_hz / r.reference_hz - 1.0)),
-            r.damping_ratio.map_or("-".into(), |z| format!("{:.2}", 100.0 * z)),
-            file_damping(r.wave_number).filter(|_| r.damping_ratio.is_some()).map_or("-".into(), |z| format!("{:.1}", 100.0 * z)),
+            r.damping_ratio
+                .map_or("-".into(), |z| format!("{:.2}", 100.0 * z)),
+            file_damping(r.wave_number)
+                .filter(|_| r.damping_ratio.is_some())
+                .map_or("-".into(), |z| format!("{:.1}", 100.0 * z)),
         ]);
     }
     out.human(&t.render());
@@ -226,8 +298,20 @@ pub fn run(args: &ModalArgs) -> Result<()> {
         }
     }
     if let Some(path) = &args.rig.common.plot {
-        let pick = |b: &str| results.iter().filter(|r| r.branch == b).map(|r| (f64::from(r.wave_number), r.frequency_hz)).collect::<Vec<_>>();
-        let pick_ref = |b: &str| results.iter().filter(|r| r.branch == b).map(|r| (f64::from(r.wave_number), r.reference_hz)).collect::<Vec<_>>();
+        let pick = |b: &str| {
+            results
+                .iter()
+                .filter(|r| r.branch == b)
+                .map(|r| (f64::from(r.wave_number), r.frequency_hz))
+                .collect::<Vec<_>>()
+        };
+        let pick_ref = |b: &str| {
+            results
+                .iter()
+                .filter(|r| r.branch == b)
+                .map(|r| (f64::from(r.wave_number), r.reference_hz))
+                .collect::<Vec<_>>()
+        };
         let series = if rotating_run {
             vec![
                 Series::new("full model, + branch", pick("plus"), Style::Markers),
@@ -237,14 +321,25 @@ pub fn run(args: &ModalArgs) -> Result<()> {
             ]
         } else {
             vec![
-                Series::new("full model (eigenanalysis)", pick("standing"), Style::Markers),
-                Series::new("ring formula (Eq. 3 consistent, Eq. 10)", pick_ref("standing"), Style::Dashed),
+                Series::new(
+                    "full model (eigenanalysis)",
+                    pick("standing"),
+                    Style::Markers,
+                ),
+                Series::new(
+                    "ring formula (Eq. 3 consistent, Eq. 10)",
+                    pick_ref("standing"),
+                    Style::Dashed,
+                ),
             ]
         };
         plot::line_chart(
             path,
             &Chart {
-                title: format!("Fixed-spindle modes, {}, {} Hz spin (Figs. 3/4, 7)", rig.tire.name, args.spin_hz),
+                title: format!(
+                    "Fixed-spindle modes, {}, {} Hz spin (Figs. 3/4, 7)",
+                    rig.tire.name, args.spin_hz
+                ),
                 x_label: "circumferential wave number n (0: torsion)".into(),
                 y_label: "frequency (Hz)".into(),
                 series,

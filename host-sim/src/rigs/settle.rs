@@ -11,7 +11,14 @@ pub const RELAX: f64 = 350.0;
 ///
 /// # Errors
 /// A state that stops being finite (divergence).
-pub fn settle(model: &mut FullModel, s: &mut State, road: &Road, spindle: Spindle, min_time: f64, max_time: f64) -> Result<Output> {
+pub fn settle(
+    model: &mut FullModel,
+    s: &mut State,
+    road: &Road,
+    spindle: Spindle,
+    min_time: f64,
+    max_time: f64,
+) -> Result<Output> {
     let ctl = Control {
         spindle,
         spin: Spin::Prescribed,
@@ -70,7 +77,12 @@ pub fn shift(s: &mut State, dz: f64) {
 ///
 /// # Errors
 /// Divergence.
-pub fn at_deflection(model: &mut FullModel, s: &mut State, road: &Road, deflection: f64) -> Result<Output> {
+pub fn at_deflection(
+    model: &mut FullModel,
+    s: &mut State,
+    road: &Road,
+    deflection: f64,
+) -> Result<Output> {
     let target = model.params.unloaded_radius - deflection;
     let dz = target - s.center[1];
     shift(s, dz);
@@ -90,7 +102,10 @@ pub fn max_deflection(model: &FullModel) -> f64 {
 /// A preload that needs a deflection beyond the tread plus the sidewall, or divergence.
 pub fn preload(model: &mut FullModel, road: &Road, preload: f64) -> Result<(State, f64, Output)> {
     if !(preload.is_finite() && preload > 0.0) {
-        return Err(Error::option("--preload", format!("{preload} N must be finite and > 0")));
+        return Err(Error::option(
+            "--preload",
+            format!("{preload} N must be finite and > 0"),
+        ));
     }
     let r0 = model.params.unloaded_radius;
     let mut s = model.initial_state([0.0, r0], [0.0, 0.0], 0.0);
@@ -135,4 +150,50 @@ pub fn preload(model: &mut FullModel, road: &Road, preload: f64) -> Result<(Stat
     }
     let dfin = model.params.unloaded_radius - s.center[1];
     Ok((s, dfin, out))
+}
+
+/// Spindle mass of the force-controlled preload, kg (a light hub; only the settling uses it).
+pub const SPINDLE_MASS: f64 = 20.0;
+
+/// Settles the preload under force control: the spindle is free, carries `preload` (N)
+/// downward, and finds its own height. Returns the settled state and its deflection (m).
+///
+/// # Errors
+/// An impossible preload (the belt reaches the rim) or divergence.
+pub fn preload_force_control(
+    model: &mut FullModel,
+    road: &Road,
+    preload: f64,
+) -> Result<(State, f64, Output)> {
+    if !(preload.is_finite() && preload > 0.0) {
+        return Err(Error::option(
+            "--preload",
+            format!("{preload} N must be finite and > 0"),
+        ));
+    }
+    let r0 = model.params.unloaded_radius;
+    let mut s = model.initial_state([0.0, r0], [0.0, 0.0], 0.0);
+    // About critical damping of the spindle on a 300 kN/m tire.
+    let spindle = Spindle::Force {
+        load: [0.0, -preload],
+        mass: SPINDLE_MASS,
+        damping: 2.0 * (3.0e5 * SPINDLE_MASS).sqrt(),
+    };
+    let dmax = 0.8 * max_deflection(model);
+    let mut out = Output::default();
+    for _ in 0..20 {
+        out = settle(model, &mut s, road, spindle, 0.05, 0.2)?;
+        let d = r0 - s.center[1];
+        if d > dmax {
+            return Err(Error::Model(format!(
+                "impossible preload: {preload:.0} N pushes the spindle beyond {:.0} mm of deflection (80 % of the tread plus the sidewall)",
+                dmax * 1e3
+            )));
+        }
+        if (out.fz - preload).abs() < 1e-3 * preload {
+            break;
+        }
+    }
+    let d = r0 - s.center[1];
+    Ok((s, d, out))
 }

@@ -98,8 +98,11 @@ pub fn at_preload(model: &mut FullModel, preload: f64) -> Result<AtPreload> {
 /// # Errors
 /// Setup errors, an impossible load, divergence, or a write error.
 pub fn run(args: &StaticArgs) -> Result<()> {
-    let out = Out { json: args.rig.common.json };
-    let step = units::parse_or_si(&args.step, Dimension::Length).map_err(|e| Error::option("--step", e))?;
+    let out = Out {
+        json: args.rig.common.json,
+    };
+    let step = units::parse_or_si(&args.step, Dimension::Length)
+        .map_err(|e| Error::option("--step", e))?;
     if !(step.is_finite() && step > 0.0) {
         return Err(Error::option("--step", "must be > 0"));
     }
@@ -114,7 +117,12 @@ pub fn run(args: &StaticArgs) -> Result<()> {
     ));
     let pts = sweep(model, step, args.max_load)?;
     let p = at_preload(model, args.preload)?;
-    let mut t = Table::new(&["deflection (mm)", "Fz (N)", "contact length (mm)", "KFP (N/m)"]);
+    let mut t = Table::new(&[
+        "deflection (mm)",
+        "Fz (N)",
+        "contact length (mm)",
+        "KFP (N/m)",
+    ]);
     for q in &pts {
         t.row(vec![
             format!("{:.1}", q.deflection * 1e3),
@@ -132,7 +140,20 @@ pub fn run(args: &StaticArgs) -> Result<()> {
         p.contact_length * 1e3,
         p.footprint_stiffness
     ));
+    let force = if args.force_control {
+        let (_, d, o) = settle::preload_force_control(model, &Road::flat(), args.preload)?;
+        out.human(&format!(
+            "force control: {:.0} N settles at a deflection of {:.2} mm (displacement control: {:.2} mm)",
+            o.fz,
+            d * 1e3,
+            p.deflection * 1e3
+        ));
+        Some(json!({"fz_n": o.fz, "deflection_m": d}))
+    } else {
+        None
+    };
     out.json(&json!({
+        "force_control": force,
         "tire": rig.tire.name,
         "segments": model.params.segments,
         "dt_s": model.dt(),
@@ -147,9 +168,14 @@ pub fn run(args: &StaticArgs) -> Result<()> {
     if let Some(path) = &args.rig.csv {
         let mut h = super::History::new(&["deflection_m", "contact_length_m"]);
         for q in &pts {
-            h.rows.push(vec![0.0, 0.0, q.fz, 0.0, q.deflection, q.contact_length]);
+            h.rows
+                .push(vec![0.0, 0.0, q.fz, 0.0, q.deflection, q.contact_length]);
         }
-        super::write_csv(path, "static (settled points; time_s is 0)", &[("static".into(), &h)])?;
+        super::write_csv(
+            path,
+            "static (settled points; time_s is 0)",
+            &[("static".into(), &h)],
+        )?;
     }
     if let Some(path) = &args.rig.common.plot {
         plot::line_chart(
@@ -159,7 +185,11 @@ pub fn run(args: &StaticArgs) -> Result<()> {
                 x_label: "deflection (mm)".into(),
                 y_label: "vertical force Fz (N)".into(),
                 series: vec![Series::new(
-                    format!("full model, {:.0} kN/m at {:.0} N", p.stiffness / 1e3, p.load),
+                    format!(
+                        "full model, {:.0} kN/m at {:.0} N",
+                        p.stiffness / 1e3,
+                        p.load
+                    ),
                     pts.iter().map(|q| (q.deflection * 1e3, q.fz)).collect(),
                     Style::LineMarkers,
                 )],
