@@ -108,7 +108,9 @@ impl Cleat {
                         "a sampled profile needs at least two points",
                     ));
                 }
-                if points.windows(2).any(|w| w[1].0.is_nan() || w[1].0 <= w[0].0)
+                if points
+                    .windows(2)
+                    .any(|w| w[1].0.is_nan() || w[1].0 <= w[0].0)
                     || points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite()))
                 {
                     return Err(Error::option(
