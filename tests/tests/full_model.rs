@@ -140,6 +140,7 @@ fn energy_drifts_less_than_0_1_percent_in_1_s_spinning_unloaded() {
             worst = worst.max((m.energy(&s).total() - e0).abs());
         }
     }
+    eprintln!("energy drift over 1 s: {:.2e} of {e0:.1} J", worst / e0);
     assert!(worst / e0 < 1e-3, "drift {worst} J of {e0} J");
     assert!(e0 > 4000.0, "the rigid spin alone holds {e0} J");
 }
