@@ -422,8 +422,8 @@ mod tests {
         };
         // A ray pointing down-forward from above the road, just before the cleat's front face.
         let n = [0.6, -0.8];
-        let hit = road.ray_hit([-0.02, 0.012], n, 0.02, 0.0).unwrap();
-        let p = [-0.02 + hit.distance * n[0], 0.012 + hit.distance * n[1]];
+        let hit = road.ray_hit([-0.015, 0.012], n, 0.02, 0.0).unwrap();
+        let p = [-0.015 + hit.distance * n[0], 0.012 + hit.distance * n[1]];
         assert!((p[0] + 0.007).abs() < 0.001, "{p:?}");
     }
 }
