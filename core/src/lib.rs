@@ -21,12 +21,16 @@
 //! - [`physical`]: conversion between coefficients and physical stiffnesses, Eq. 4, 14 and 15.
 //! - [`rigid_ring`]: the 3-DOF rigid belt in ground contact, Eqs. 20-22, forward and inverse.
 //! - [`envelope`]: the simple enveloping model, Eqs. 16-19.
+//! - [`reduced`]: the real-time reduced belt model (ring modes plus footprint contact).
+//! - [`float`]: the `f32`/`f64` abstraction of the real-time code.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 
 pub mod dispersion;
 pub mod envelope;
+pub mod float;
 pub mod identify;
 pub mod physical;
+pub mod reduced;
 pub mod rigid_ring;
 pub mod ring;
 

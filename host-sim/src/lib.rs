@@ -10,6 +10,7 @@ pub mod full;
 pub mod modal_file;
 pub mod output;
 pub mod plot;
+pub mod reduced_host;
 pub mod rigs;
 pub mod signal;
 pub mod tire_file;

@@ -1,0 +1,470 @@
+//! Precomputed, read-only coefficients of the reduced model.
+
+use super::params::{ParamError, TireParams};
+use crate::float::Float;
+
+/// Slowest and fastest supported step rates, Hz.
+pub const RATE_RANGE_HZ: (f64, f64) = (1_000.0, 50_000.0);
+
+/// Why coefficients could not be built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum CoefficientError {
+    /// A tire parameter is out of range.
+    Param(ParamError),
+    /// The step rate is outside [`RATE_RANGE_HZ`].
+    Rate(f64),
+    /// The discrete system is unstable at this spin: spectral radius > 1.
+    Unstable {
+        /// Wave number of the unstable mode (0: torsion).
+        wave_number: u32,
+        /// Spin at which it is unstable, rad/s.
+        spin: f64,
+        /// Its spectral radius.
+        spectral_radius: f64,
+    },
+}
+
+impl From<ParamError> for CoefficientError {
+    fn from(e: ParamError) -> Self {
+        CoefficientError::Param(e)
+    }
+}
+
+impl core::fmt::Display for CoefficientError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CoefficientError::Param(e) => write!(f, "{e}"),
+            CoefficientError::Rate(r) => write!(
+                f,
+                "step rate {r} Hz is outside the supported {}..={} Hz",
+                RATE_RANGE_HZ.0, RATE_RANGE_HZ.1
+            ),
+            CoefficientError::Unstable {
+                wave_number,
+                spin,
+                spectral_radius,
+            } => write!(
+                f,
+                "the discrete system is unstable: mode n = {wave_number} has spectral radius {spectral_radius:.6} at spin {spin:.1} rad/s; raise the rate or use fewer modes"
+            ),
+        }
+    }
+}
+
+/// The reduced model's coefficients: `N` ring modes (n = 1..=N, n = 1 being the belt's
+/// translation) plus torsion, and `M` contact elements. Everything the step needs, so that the
+/// step does no trigonometry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coefficients<T: Float, const N: usize, const M: usize> {
+    /// Step, s.
+    pub(crate) dt: T,
+    /// 1/step, 1/s.
+    pub(crate) inv_dt: T,
+    /// Belt radius, m.
+    pub(crate) r: T,
+    /// Tread thickness, m.
+    pub(crate) tread: T,
+    /// Belt mass, kg.
+    pub(crate) mb: T,
+    /// Belt inertia `mb·R²`, kg·m².
+    pub(crate) ib: T,
+    /// 1/`ib`.
+    pub(crate) inv_ib: T,
+    /// 1/wheel inertia.
+    pub(crate) inv_iw: T,
+    /// Modal stiffness per unit modal mass `ŵ_n²` (`n = k + 1`), (rad/s)²; the step makes it
+    /// discrete-exact at the current spin ([`discrete_mode`]).
+    pub(crate) kw: [T; N],
+    /// Gyroscopic factor `n(n²−1)/(n²+1)`.
+    pub(crate) g: [T; N],
+    /// Centripetal factor `(n²−1)²/(n²+1)`.
+    pub(crate) h: [T; N],
+    /// Modal damping per unit modal mass, 1/s.
+    pub(crate) c: [T; N],
+    /// `n`.
+    pub(crate) nf: [T; N],
+    /// `1/n`.
+    pub(crate) inv_n: [T; N],
+    /// 1/modal mass `2n²/(mb(n²+1))`, 1/kg.
+    pub(crate) inv_m: [T; N],
+    /// Torsion stiffness per unit inertia `cT` (prewarped), (rad/s)².
+    pub(crate) k0: T,
+    /// Torsion damping per unit inertia, 1/s.
+    pub(crate) c0: T,
+    /// Translation stiffness per unit mass (unwarped, for the spindle force), (rad/s)².
+    pub(crate) k1: T,
+    /// Radial unit vector of each contact element, `(sin φ, cos φ)`.
+    pub(crate) er: [[T; 2]; M],
+    /// `cos(n·φ_j)`.
+    pub(crate) cs: [[T; N]; M],
+    /// `sin(n·φ_j)`.
+    pub(crate) sn: [[T; N]; M],
+    /// Tread radial stiffness per element, N/m.
+    pub(crate) kn: T,
+    /// Tread radial damping per element, N·s/m.
+    pub(crate) cn: T,
+    /// Tread shear stiffness per element, N/m.
+    pub(crate) ks: T,
+    /// 1/`ks`.
+    pub(crate) inv_ks: T,
+    /// Tread shear damping per element, N·s/m.
+    pub(crate) csh: T,
+    /// Sliding/static friction ratio.
+    pub(crate) mu_ratio: T,
+    /// 1/sliding velocity, s/m.
+    pub(crate) inv_vs: T,
+    /// 1/element spacing, 1/rad.
+    pub(crate) inv_dphi: T,
+    /// Element arc length at the belt, m.
+    pub(crate) arc: T,
+    /// Highest checked speed, m/s.
+    pub(crate) max_speed: T,
+    /// The step rate, Hz.
+    pub rate_hz: f64,
+}
+
+/// `tan(x)` by its Taylor series to x⁷ (|x| <= 0.5 is all the stability check admits).
+#[inline]
+fn tan_poly<T: Float>(x: T) -> T {
+    let x2 = x * x;
+    x * (T::ONE
+        + x2 * (T::from_f64(1.0 / 3.0)
+            + x2 * (T::from_f64(2.0 / 15.0) + x2 * T::from_f64(17.0 / 315.0))))
+}
+
+/// `cos(y)` from `y²` by its Taylor series to y¹⁰.
+#[inline]
+fn cos_poly_y2<T: Float>(y2: T) -> T {
+    T::ONE
+        - y2 * (T::from_f64(0.5)
+            - y2 * (T::from_f64(1.0 / 24.0)
+                - y2 * (T::from_f64(1.0 / 720.0)
+                    - y2 * (T::from_f64(1.0 / 40_320.0) - y2 * T::from_f64(1.0 / 3_628_800.0)))))
+}
+
+/// The discrete stiffness and gyroscopic step of one mode that make the step's free vibration
+/// exact at the current spin: for modal stiffness `K` (per unit mass, `kdt2 = K·dt²`) and
+/// gyroscopic rate `G` (`x = G·dt`), returns `(K'·dt², g')` with `g' = tan(x)` and
+/// `K'·dt² = 2(1 − cos(s·dt)/cos(x))`, `s² = K + G²`: the midpoint gyroscopic rotation and
+/// symplectic Euler then give `λ = exp(i(−G ± s)dt)`, Eq. 8 to the series' accuracy. Plain
+/// polynomials and one square root: no trigonometry.
+#[inline]
+pub(crate) fn discrete_mode<T: Float>(kdt2: T, x: T) -> (T, T) {
+    let x2 = x * x;
+    let y2 = (kdt2 + x2).max(T::ZERO);
+    let kp = T::from_f64(2.0) * (T::ONE - cos_poly_y2(y2) / cos_poly_y2(x2));
+    (kp, tan_poly(x))
+}
+
+/// Fraction of the contact elements the stability check loads at once: a footprint of 60 % of
+/// the window (±0.3 rad with the default ±0.5 rad), beyond the largest rated load.
+const LOADED_FRACTION: f64 = 0.6;
+
+/// Spins checked for stability: 0 to the maximum in this many steps.
+const SPIN_CHECKS: usize = 24;
+
+#[derive(Clone, Copy)]
+struct C64 {
+    re: f64,
+    im: f64,
+}
+
+impl C64 {
+    fn add(self, o: Self) -> Self {
+        Self {
+            re: self.re + o.re,
+            im: self.im + o.im,
+        }
+    }
+    fn sub(self, o: Self) -> Self {
+        Self {
+            re: self.re - o.re,
+            im: self.im - o.im,
+        }
+    }
+    fn mul(self, o: Self) -> Self {
+        Self {
+            re: self.re * o.re - self.im * o.im,
+            im: self.re * o.im + self.im * o.re,
+        }
+    }
+    fn scale(self, k: f64) -> Self {
+        Self {
+            re: self.re * k,
+            im: self.im * k,
+        }
+    }
+    fn abs(self) -> f64 {
+        libm::hypot(self.re, self.im)
+    }
+    fn sqrt(self) -> Self {
+        let r = self.abs();
+        let re = libm::sqrt(0.5 * (r + self.re));
+        let im = libm::sqrt(0.5 * (r - self.re).max(0.0));
+        Self {
+            re,
+            im: if self.im < 0.0 { -im } else { im },
+        }
+    }
+}
+
+/// The two eigenvalues of one mode's discrete transition (the complex amplitude `Y = a − i·b`
+/// of `w = a·cos nφ + b·sin nφ`), for modal stiffness `k`, damping relative to the rotating rim
+/// `c` and damping in the fixed frame `cf` (the tread's), per unit mass, gyroscopic rate `gs`
+/// (= `G`), rotating-damping rate `ns` (= `n·Ω`) and step `dt`.
+///
+/// The step is symplectic Euler on `Ÿ + 2iGẎ + KY + c(Ẏ + inΩY) + cf·Ẏ = F/M` with the
+/// gyroscopic term taken at the midpoint of the velocity update (so that it does no work):
+/// `V' = αY + βV`, `Y' = Y + dt·V'` with `α = −dt(K + icnΩ)/(1 + iG·dt)` and
+/// `β = (1 − iG·dt − dt(c + cf))/(1 + iG·dt)`, so the eigenvalues solve
+/// `λ² − (1 + β + dt·α)λ + β = 0`.
+pub(crate) fn mode_eigenvalues(
+    k: f64,
+    c: f64,
+    cf: f64,
+    gs: f64,
+    ns: f64,
+    dt: f64,
+) -> [(f64, f64); 2] {
+    let (kp, g) = discrete_mode(k * dt * dt, gs * dt);
+    let inv_d = C64 {
+        re: 1.0 / (1.0 + g * g),
+        im: -g / (1.0 + g * g),
+    };
+    let alpha = C64 {
+        re: -kp / dt,
+        im: -dt * c * ns,
+    }
+    .mul(inv_d);
+    let beta = C64 {
+        re: 1.0 - dt * (c + cf),
+        im: -g,
+    }
+    .mul(inv_d);
+    let one = C64 { re: 1.0, im: 0.0 };
+    let p = one.add(beta).add(alpha.scale(dt));
+    let disc = p.mul(p).sub(beta.scale(4.0)).sqrt();
+    let l1 = p.add(disc).scale(0.5);
+    let l2 = p.sub(disc).scale(0.5);
+    [(l1.re, l1.im), (l2.re, l2.im)]
+}
+
+/// Eigenvalues of the torsion step (symplectic Euler, stiffness `k` already prewarped).
+fn torsion_eigenvalues(k: f64, c: f64, dt: f64) -> [(f64, f64); 2] {
+    let one = C64 { re: 1.0, im: 0.0 };
+    let beta = C64 {
+        re: 1.0 - dt * c,
+        im: 0.0,
+    };
+    let p = one.add(beta).add(C64 {
+        re: -dt * dt * k,
+        im: 0.0,
+    });
+    let disc = p.mul(p).sub(beta.scale(4.0)).sqrt();
+    let l1 = p.add(disc).scale(0.5);
+    let l2 = p.sub(disc).scale(0.5);
+    [(l1.re, l1.im), (l2.re, l2.im)]
+}
+
+impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
+    /// Builds and checks the coefficients for a step rate (Hz).
+    ///
+    /// The step makes each mode's free vibration discrete-exact at the current spin (see
+    /// [`discrete_mode`]); the torsion stiffness is prewarped, `k = ((2/dt)·sin(ŵ·dt/2))²`. The discrete system is then
+    /// checked at every spin up to `max_speed/R` (24 steps), free and with every contact
+    /// element loaded: each mode's spectral radius must not exceed 1.
+    ///
+    /// # Errors
+    /// A bad parameter, a rate outside 1-50 kHz, or an unstable discrete system.
+    pub fn new(p: &TireParams, rate_hz: f64) -> Result<Self, CoefficientError> {
+        const { assert!(N >= 1 && N <= 64, "N (ring modes) must be in 1..=64") };
+        const {
+            assert!(
+                M >= 2 && M <= 256,
+                "M (contact elements) must be in 2..=256"
+            )
+        };
+        p.validate()?;
+        if !(rate_hz.is_finite() && rate_hz >= RATE_RANGE_HZ.0 && rate_hz <= RATE_RANGE_HZ.1) {
+            return Err(CoefficientError::Rate(rate_hz));
+        }
+        let dt = 1.0 / rate_hz;
+        let ring = crate::Ring::new(p.ring, crate::Formulation::Consistent).map_err(|_| {
+            CoefficientError::Param(ParamError {
+                field: super::params::ParamField::CR,
+                value: p.ring.c_r,
+            })
+        })?;
+        let w = |n: u32| crate::hz_to_rad_s(ring.mode_frequency_hz(n));
+        let warp = |om: f64| {
+            let s = libm::sin(0.5 * om * dt) * 2.0 / dt;
+            s * s
+        };
+        let [z0, z1, z2] = p.damping_ratios;
+        let ct = 2.0 * z0 * w(0);
+        let cr = (4.0 * z1 * w(1) - ct).max(0.0);
+        let cdef = (2.0 * z2 * w(2) - (4.0 * cr + ct) / 5.0).max(0.0);
+        let mb = p.belt_mass;
+        let r = p.belt_radius;
+        let mut kw = [T::ZERO; N];
+        let mut g = [T::ZERO; N];
+        let mut h = [T::ZERO; N];
+        let mut c = [T::ZERO; N];
+        let mut nf = [T::ZERO; N];
+        let mut inv_n = [T::ZERO; N];
+        let mut inv_m = [T::ZERO; N];
+        for k in 0..N {
+            let n = (k + 1) as f64;
+            let n2 = n * n;
+            let wn = w(k as u32 + 1);
+            kw[k] = T::from_f64(wn * wn);
+            g[k] = T::from_f64(n * (n2 - 1.0) / (n2 + 1.0));
+            h[k] = T::from_f64((n2 - 1.0) * (n2 - 1.0) / (n2 + 1.0));
+            let damp = (cr * n2 + ct) / (n2 + 1.0) + if k == 0 { 0.0 } else { cdef };
+            c[k] = T::from_f64(damp);
+            nf[k] = T::from_f64(n);
+            inv_n[k] = T::from_f64(1.0 / n);
+            inv_m[k] = T::from_f64(2.0 * n2 / (mb * (n2 + 1.0)));
+        }
+        // Contact elements, evenly over [π − a, π + a].
+        let a = p.footprint_half_angle;
+        let dphi = 2.0 * a / (M - 1) as f64;
+        let mut er = [[T::ZERO; 2]; M];
+        let mut cs = [[T::ZERO; N]; M];
+        let mut sn = [[T::ZERO; N]; M];
+        for j in 0..M {
+            let phi = core::f64::consts::PI - a + dphi * j as f64;
+            er[j] = [T::from_f64(libm::sin(phi)), T::from_f64(libm::cos(phi))];
+            for k in 0..N {
+                let n = (k + 1) as f64;
+                cs[j][k] = T::from_f64(libm::cos(n * phi));
+                sn[j][k] = T::from_f64(libm::sin(n * phi));
+            }
+        }
+        let arc = r * dphi;
+        let area = arc * p.tread_width;
+        let kn = p.tread_radial_stiffness * area;
+        let ks = p.tread_shear_stiffness * area;
+        let coeffs = Self {
+            dt: T::from_f64(dt),
+            inv_dt: T::from_f64(rate_hz),
+            r: T::from_f64(r),
+            tread: T::from_f64(p.tread_thickness),
+            mb: T::from_f64(mb),
+            ib: T::from_f64(mb * r * r),
+            inv_ib: T::from_f64(1.0 / (mb * r * r)),
+            inv_iw: T::from_f64(1.0 / p.wheel_inertia),
+            kw,
+            g,
+            h,
+            c,
+            nf,
+            inv_n,
+            inv_m,
+            k0: T::from_f64(warp(w(0))),
+            c0: T::from_f64(ct),
+            k1: T::from_f64(w(1) * w(1)),
+            er,
+            cs,
+            sn,
+            kn: T::from_f64(kn),
+            cn: T::from_f64(p.tread_radial_damping * area),
+            ks: T::from_f64(ks),
+            inv_ks: T::from_f64(1.0 / ks),
+            csh: T::from_f64(p.tread_shear_damping * area),
+            mu_ratio: T::from_f64(p.sliding_friction_ratio),
+            inv_vs: T::from_f64(1.0 / p.friction_sliding_velocity),
+            inv_dphi: T::from_f64(1.0 / dphi),
+            arc: T::from_f64(arc),
+            max_speed: T::from_f64(p.max_speed),
+            rate_hz,
+        };
+        coeffs.check_stability(p, kn, p.tread_radial_damping * area)?;
+        Ok(coeffs)
+    }
+
+    /// Spectral radius of every mode, free and fully loaded, at every checked spin.
+    fn check_stability(&self, p: &TireParams, kn: f64, cn: f64) -> Result<(), CoefficientError> {
+        let dt = self.dt.to_f64();
+        let omega_max = p.max_speed / p.belt_radius;
+        for i in 0..=SPIN_CHECKS {
+            let spin = omega_max * i as f64 / SPIN_CHECKS as f64;
+            for k in 0..N {
+                let n = (k + 1) as f64;
+                let inv_m = self.inv_m[k].to_f64();
+                // The loaded elements: at most their sum on a mode (cos² + sin²/n² <= 1).
+                let loaded = LOADED_FRACTION * M as f64;
+                for (kc, cc) in [(0.0, 0.0), (loaded * kn * inv_m, loaded * cn * inv_m)] {
+                    let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + kc;
+                    let ev = mode_eigenvalues(
+                        kk,
+                        self.c[k].to_f64(),
+                        cc,
+                        self.g[k].to_f64() * spin,
+                        n * spin,
+                        dt,
+                    );
+                    let rho = ev
+                        .iter()
+                        .map(|&(re, im)| libm::hypot(re, im))
+                        .fold(0.0, f64::max);
+                    if rho > 1.0 + 1e-12 {
+                        return Err(CoefficientError::Unstable {
+                            wave_number: n as u32,
+                            spin,
+                            spectral_radius: rho,
+                        });
+                    }
+                }
+            }
+            // Torsion, with the tread's shear on the belt's rotation.
+            let kt = self.k0.to_f64()
+                + LOADED_FRACTION
+                    * M as f64
+                    * self.ks.to_f64()
+                    * self.r.to_f64()
+                    * self.r.to_f64()
+                    * self.inv_ib.to_f64();
+            let ev = torsion_eigenvalues(kt, self.c0.to_f64(), dt);
+            let rho = ev
+                .iter()
+                .map(|&(re, im)| libm::hypot(re, im))
+                .fold(0.0, f64::max);
+            if rho > 1.0 + 1e-12 {
+                return Err(CoefficientError::Unstable {
+                    wave_number: 0,
+                    spin,
+                    spectral_radius: rho,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The step, s.
+    #[must_use]
+    pub fn dt(&self) -> T {
+        self.dt
+    }
+
+    /// Discrete-time frequencies (Hz) of mode `n` (1..=N) with no contact at `spin` (rad/s),
+    /// from the eigenvalues of its transition matrix: `arg(λ)/(2π·dt)`, the `+` branch first.
+    #[must_use]
+    pub fn discrete_frequencies_hz(&self, n: usize, spin: f64) -> Option<[f64; 2]> {
+        let k = n.checked_sub(1).filter(|&k| k < N)?;
+        let dt = self.dt.to_f64();
+        let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin;
+        let ev = mode_eigenvalues(kk, 0.0, 0.0, self.g[k].to_f64() * spin, n as f64 * spin, dt);
+        let f = ev.map(|(re, im)| libm::atan2(im, re) / (crate::TWO_PI * dt));
+        Some(if f[0] >= f[1] { f } else { [f[1], f[0]] })
+    }
+
+    /// Discrete torsion frequency (Hz) from its transition matrix, undamped.
+    #[must_use]
+    pub fn discrete_torsion_hz(&self) -> f64 {
+        let dt = self.dt.to_f64();
+        let ev = torsion_eigenvalues(self.k0.to_f64(), 0.0, dt);
+        libm::fabs(libm::atan2(ev[0].1, ev[0].0)) / (crate::TWO_PI * dt)
+    }
+}

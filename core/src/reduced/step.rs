@@ -1,0 +1,478 @@
+//! The real-time step of the reduced model.
+//!
+//! Fixed (non-rotating) frame centred on the spindle; angles `φ` from the top, increasing toward
+//! +x (forward), so a forward-rolling wheel turns at a positive rate. Belt displacement relative
+//! to the rim centre: radial `w(φ) = Σ a_n cos nφ + b_n sin nφ`, tangential from
+//! inextensibility `v = Σ (−a_n sin nφ + b_n cos nφ)/n` (n = 1 is the rigid translation,
+//! `a_1 = z`, `b_1 = x`), plus the torsion angle `θ` relative to the rim. Each mode pair obeys
+//!
+//! ```text
+//! ä + 2G·ḃ + K·a + c·(ȧ + nΩ·b) = Q_a/M_n      b̈ − 2G·ȧ + K·b + c·(ḃ − nΩ·a) = Q_b/M_n
+//! G = Ω·n(n²−1)/(n²+1),   K = ŵ_n² − Ω²(n²−1)²/(n²+1),   M_n = (mb/2)(n²+1)/n²
+//! ```
+//!
+//! whose free vibration is Eq. 8 at any belt spin `Ω`; `c` damps the motion relative to the
+//! rotating rim. The contact elements sit at fixed angles under the spindle; their shear state is
+//! carried with the belt material (semi-Lagrangian). Symplectic Euler, fixed step.
+
+use super::coefficients::Coefficients;
+use super::road::RoadProfile;
+use crate::float::Float;
+
+/// How the wheel spins.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Spin<T> {
+    /// Prescribed wheel spin rate, rad/s (positive: rolling forward).
+    Speed(T),
+    /// Spin free under a drive (positive) or brake torque on the wheel, N·m.
+    Torque(T),
+}
+
+/// The inputs of one step.
+#[derive(Clone, Copy, Debug)]
+pub struct Input<'a, T: Float, R: RoadProfile<T> + ?Sized> {
+    /// Spindle position `(x, z)`, m, ISO 8855.
+    pub spindle_position: [T; 2],
+    /// Spindle velocity `(ẋ, ż)`, m/s.
+    pub spindle_velocity: [T; 2],
+    /// Wheel spin.
+    pub spin: Spin<T>,
+    /// Static friction coefficient of the road.
+    pub friction: T,
+    /// The road under the tire.
+    pub road: &'a R,
+}
+
+/// Status flags of an output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Flags(pub u8);
+
+impl Flags {
+    /// An input was NaN, infinite or far outside the physical range: the state was not
+    /// advanced and the forces are zero.
+    pub const BAD_INPUT: u8 = 1;
+    /// The state had become non-finite and was reset to rest.
+    pub const STATE_RESET: u8 = 2;
+    /// At least one contact element slides.
+    pub const SLIDING: u8 = 4;
+    /// The spin is too small for an effective rolling radius (reported as 0).
+    pub const NO_ROLLING_RADIUS: u8 = 8;
+    /// The tire is in contact with the road.
+    pub const CONTACT: u8 = 16;
+
+    /// Whether a flag is set.
+    #[must_use]
+    pub const fn has(self, flag: u8) -> bool {
+        self.0 & flag != 0
+    }
+}
+
+/// The outputs of one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Output<T> {
+    /// Force the tire applies to the wheel, x, N.
+    pub fx: T,
+    /// Force the tire applies to the wheel, z, N.
+    pub fz: T,
+    /// Moment the tire applies to the wheel about +y, N·m.
+    pub my: T,
+    /// Contact length, m.
+    pub contact_length: T,
+    /// Effective rolling radius `ẋ/ω`, m (0 with [`Flags::NO_ROLLING_RADIUS`]).
+    pub rolling_radius: T,
+    /// Wheel spin rate after the step, rad/s.
+    pub spin: T,
+    /// Status.
+    pub flags: Flags,
+}
+
+/// The state: small and `Copy`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State<T: Float, const N: usize, const M: usize> {
+    /// Cosine amplitudes `a_n`, m.
+    pub a: [T; N],
+    /// Sine amplitudes `b_n`, m.
+    pub b: [T; N],
+    /// `ȧ_n`, m/s.
+    pub va: [T; N],
+    /// `ḃ_n`, m/s.
+    pub vb: [T; N],
+    /// Belt torsion relative to the rim, rad.
+    pub theta: T,
+    /// Its rate, rad/s.
+    pub theta_rate: T,
+    /// Wheel spin rate, rad/s.
+    pub spin: T,
+    /// Shear deflection of the tread at each contact element, m.
+    pub shear: [T; M],
+    /// Spindle velocity of the previous step, m/s.
+    pub prev_velocity: [T; 2],
+    /// Whether `prev_velocity` and `spin` hold a previous step's values.
+    pub primed: bool,
+}
+
+impl<T: Float, const N: usize, const M: usize> Default for State<T, N, M> {
+    fn default() -> Self {
+        Self::rest()
+    }
+}
+
+impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
+    /// The undeformed tire at rest.
+    #[must_use]
+    pub const fn rest() -> Self {
+        Self {
+            a: [T::ZERO; N],
+            b: [T::ZERO; N],
+            va: [T::ZERO; N],
+            vb: [T::ZERO; N],
+            theta: T::ZERO,
+            theta_rate: T::ZERO,
+            spin: T::ZERO,
+            shear: [T::ZERO; M],
+            prev_velocity: [T::ZERO; 2],
+            primed: false,
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        let mut s = self.theta
+            + self.theta_rate
+            + self.spin
+            + self.prev_velocity[0]
+            + self.prev_velocity[1];
+        for k in 0..N {
+            s += self.a[k] + self.b[k] + self.va[k] + self.vb[k];
+        }
+        for u in &self.shear {
+            s += *u;
+        }
+        s.is_finite()
+    }
+}
+
+/// Samples along a contact ray on a rough road, and bisection steps on the crossing.
+const RAY_SAMPLES: usize = 8;
+const RAY_BISECTIONS: usize = 10;
+
+/// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
+#[inline]
+fn ray_distance<T: Float, R: RoadProfile<T> + ?Sized>(
+    road: &R,
+    p: [T; 2],
+    n: [T; 2],
+    len: T,
+) -> Option<T> {
+    let tip = [p[0] + len * n[0], p[1] + len * n[1]];
+    let (x0, x1) = if p[0] < tip[0] {
+        (p[0], tip[0])
+    } else {
+        (tip[0], p[0])
+    };
+    if road.flat_over(x0, x1) {
+        if tip[1] > T::ZERO {
+            return None;
+        }
+        if p[1] <= T::ZERO {
+            return Some(T::ZERO);
+        }
+        return Some(len * p[1] / (p[1] - tip[1]));
+    }
+    if tip[1] > road.max_height() && p[1] > road.max_height() {
+        return None;
+    }
+    let g = |s: T| p[1] + s * n[1] - road.height(p[0] + s * n[0]);
+    if g(T::ZERO) <= T::ZERO {
+        return Some(T::ZERO);
+    }
+    let step = len * T::from_f64(1.0 / RAY_SAMPLES as f64);
+    let mut lo = T::ZERO;
+    let mut hi = T::ZERO;
+    let mut found = false;
+    for k in 1..=RAY_SAMPLES {
+        let s = step * T::from_f64(k as f64);
+        if g(s) <= T::ZERO {
+            hi = s;
+            found = true;
+            break;
+        }
+        lo = s;
+    }
+    if !found {
+        return None;
+    }
+    let half = T::from_f64(0.5);
+    for _ in 0..RAY_BISECTIONS {
+        let mid = (lo + hi) * half;
+        if g(mid) > T::ZERO {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some((lo + hi) * half)
+}
+
+fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_, T, R>) -> bool {
+    let vmax = *c;
+    let p = input.spindle_position;
+    let v = input.spindle_velocity;
+    let spin_ok = match input.spin {
+        Spin::Speed(w) | Spin::Torque(w) => w.is_finite(),
+    };
+    let fin = p[0].is_finite()
+        && p[1].is_finite()
+        && v[0].is_finite()
+        && v[1].is_finite()
+        && input.friction.is_finite();
+    if !(fin && spin_ok) {
+        return false;
+    }
+    let two = T::from_f64(2.0);
+    let ground = input.road.height(p[0]);
+    let h = p[1] - ground;
+    let speed_ok = v[0].abs() <= two * vmax && v[1].abs() <= two * vmax;
+    let spin_range = match input.spin {
+        Spin::Speed(w) => w.abs() * r <= two * vmax,
+        Spin::Torque(t) => t.abs() <= T::from_f64(1.0e5),
+    };
+    // The spindle must lie between half the belt radius and four belt radii above the road.
+    fin && speed_ok
+        && spin_range
+        && h > r * T::from_f64(0.5)
+        && h < r * T::from_f64(4.0)
+        && input.friction >= T::ZERO
+        && input.friction <= T::from_f64(5.0)
+}
+
+/// Advances the state by one step and returns the spindle forces.
+///
+/// No allocation, no panic path, bounded loops (N modes, M elements, at most 18 road samples per
+/// element). Bad inputs (NaN, infinity, a spindle closer than R/2 to the road or farther than
+/// 4R, speeds beyond twice the checked maximum) give zero forces with [`Flags::BAD_INPUT`] and
+/// leave the state as it was; the next sane input carries on from it.
+#[allow(clippy::needless_range_loop)] // mode and element tables are indexed together
+pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize>(
+    c: &Coefficients<T, N, M>,
+    s: &mut State<T, N, M>,
+    input: &Input<'_, T, R>,
+) -> Output<T> {
+    if !input_ok(&c.max_speed, c.r, input) {
+        s.primed = false;
+        return Output {
+            flags: Flags(Flags::BAD_INPUT),
+            spin: s.spin,
+            ..Output::default()
+        };
+    }
+    let mut flags = 0u8;
+    let dt = c.dt;
+    let half = T::from_f64(0.5);
+    let pc = input.spindle_position;
+    let vc = input.spindle_velocity;
+    let accel = if s.primed {
+        [
+            (vc[0] - s.prev_velocity[0]) * c.inv_dt,
+            (vc[1] - s.prev_velocity[1]) * c.inv_dt,
+        ]
+    } else {
+        [T::ZERO; 2]
+    };
+    // Wheel spin and its rate of change (prescribed), before the belt moves.
+    let (spin_now, spin_accel_prescribed) = match input.spin {
+        Spin::Speed(w) => {
+            let acc = if s.primed {
+                (w - s.spin) * c.inv_dt
+            } else {
+                T::ZERO
+            };
+            (w, Some(acc))
+        }
+        Spin::Torque(_) => (s.spin, None),
+    };
+    let omega_b = spin_now + s.theta_rate;
+
+    // Contact: forces at each element and the generalised forces on the modes.
+    let mut qa = [T::ZERO; N];
+    let mut qb = [T::ZERO; N];
+    let mut q_theta = T::ZERO;
+    let mut contacts = 0u32;
+    // Material carried by the belt: the shear state moves by Ω·dt in φ.
+    let shift = (omega_b * dt * c.inv_dphi)
+        .max(T::from_f64(-(M as f64)))
+        .min(T::from_f64(M as f64));
+    let shift_f = shift.to_f64();
+    let shift_i = libm::floor(shift_f);
+    let frac = T::from_f64(shift_f - shift_i);
+    let shift_i = shift_i as i64;
+    let old_shear = s.shear;
+    let carried = |j: usize| -> T {
+        // u at φ_j − shift·Δφ: between elements j − shift_i − 1 and j − shift_i.
+        let i1 = j as i64 - shift_i;
+        let i0 = i1 - 1;
+        let get = |i: i64| {
+            if i >= 0 && (i as usize) < M {
+                old_shear[i as usize]
+            } else {
+                T::ZERO
+            }
+        };
+        get(i1) * (T::ONE - frac) + get(i0) * frac
+    };
+    let r = c.r;
+    let mu_s = input.friction;
+    for j in 0..M {
+        let (cs, sn) = (&c.cs[j], &c.sn[j]);
+        let (mut w, mut v, mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO, T::ZERO, T::ZERO);
+        for k in 0..N {
+            let (ak, bk) = (s.a[k], s.b[k]);
+            let cc = cs[k];
+            let ss = sn[k];
+            w += ak * cc + bk * ss;
+            let tb = bk * cc - ak * ss;
+            v += tb * c.inv_n[k];
+            wp += tb * c.nf[k];
+            wd += s.va[k] * cc + s.vb[k] * ss;
+            vd += (s.vb[k] * cc - s.va[k] * ss) * c.inv_n[k];
+        }
+        let er = c.er[j];
+        let et = [er[1], -er[0]];
+        let rw = r + w;
+        let p = [
+            pc[0] + rw * er[0] + v * et[0],
+            pc[1] + rw * er[1] + v * et[1],
+        ];
+        // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
+        let slope = wp - v;
+        let inv_len = T::ONE / (r * r + slope * slope).sqrt();
+        let nrm = [
+            (r * er[0] - slope * et[0]) * inv_len,
+            (r * er[1] - slope * et[1]) * inv_len,
+        ];
+        let tan = [-nrm[1], nrm[0]];
+        let Some(dist) = ray_distance(input.road, p, nrm, c.tread) else {
+            s.shear[j] = T::ZERO;
+            continue;
+        };
+        // Material velocity of the belt point.
+        let vr = wd + omega_b * slope;
+        let vt = vd + omega_b * r;
+        let vel = [
+            vc[0] + vr * er[0] + vt * et[0],
+            vc[1] + vr * er[1] + vt * et[1],
+        ];
+        let delta = c.tread - dist;
+        let delta_rate = vel[0] * nrm[0] + vel[1] * nrm[1];
+        let fn_ = (c.kn * delta + c.cn * delta_rate).max(T::ZERO);
+        if fn_ <= T::ZERO {
+            s.shear[j] = T::ZERO;
+            continue;
+        }
+        contacts += 1;
+        let slide = vel[0] * tan[0] + vel[1] * tan[1];
+        let u = carried(j);
+        let trial = c.ks * u + c.csh * slide;
+        let mu = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio) / (T::ONE + slide.abs() * c.inv_vs));
+        let limit = mu * fn_;
+        let fs = if trial.abs() <= limit {
+            s.shear[j] = u + dt * slide;
+            trial
+        } else {
+            flags |= Flags::SLIDING;
+            let f = limit.copysign(trial);
+            s.shear[j] = f * c.inv_ks;
+            f
+        };
+        let f = [-fn_ * nrm[0] - fs * tan[0], -fn_ * nrm[1] - fs * tan[1]];
+        let fr = f[0] * er[0] + f[1] * er[1];
+        let ft = f[0] * et[0] + f[1] * et[1];
+        for k in 0..N {
+            let ftn = ft * c.inv_n[k];
+            qa[k] += fr * cs[k] - ftn * sn[k];
+            qb[k] += fr * sn[k] + ftn * cs[k];
+        }
+        q_theta += ft * rw;
+    }
+    if contacts > 0 {
+        flags |= Flags::CONTACT;
+    }
+
+    // Spindle force and moment on the wheel from the sidewall (translation and torsion modes).
+    let fz = c.mb * (c.k1 * s.a[0] + c.c[0] * (s.va[0] + spin_now * s.b[0]));
+    let fx = c.mb * (c.k1 * s.b[0] + c.c[0] * (s.vb[0] - spin_now * s.a[0]));
+    let my = c.ib * (c.k0 * s.theta + c.c0 * s.theta_rate);
+
+    // Rim spin.
+    let spin_accel = match (spin_accel_prescribed, input.spin) {
+        (Some(a), _) => a,
+        (None, Spin::Torque(t)) => (my + t) * c.inv_iw,
+        (None, Spin::Speed(_)) => T::ZERO,
+    };
+    let spin_next = match input.spin {
+        Spin::Speed(w) => w,
+        Spin::Torque(_) => s.spin + dt * spin_accel,
+    };
+
+    // Modes: symplectic Euler.
+    let om2 = omega_b * omega_b;
+    let dt2 = dt * dt;
+    for k in 0..N {
+        let (kdt2, g) = super::coefficients::discrete_mode(
+            (c.kw[k] - c.h[k] * om2) * dt2,
+            c.g[k] * omega_b * dt,
+        );
+        let kk = kdt2 * c.inv_dt * c.inv_dt;
+        let ns = c.nf[k] * omega_b;
+        let (a, b, va, vb) = (s.a[k], s.b[k], s.va[k], s.vb[k]);
+        let mut fa = -kk * a - c.c[k] * (va + ns * b) + qa[k] * c.inv_m[k];
+        let mut fb = -kk * b - c.c[k] * (vb - ns * a) + qb[k] * c.inv_m[k];
+        if k == 0 {
+            // The belt's translation is relative to the accelerating spindle.
+            fa -= accel[1];
+            fb -= accel[0];
+        }
+        // Velocity update with the gyroscopic coupling at the midpoint (it does no work):
+        // va' = va + dt(−G(vb + vb') + fa), vb' = vb + dt(G(va + va') + fb).
+        let p = va - g * vb + dt * fa;
+        let q = vb + g * va + dt * fb;
+        let inv = T::ONE / (T::ONE + g * g);
+        let va = (p - g * q) * inv;
+        let vb = (q + g * p) * inv;
+        s.va[k] = va;
+        s.vb[k] = vb;
+        s.a[k] = a + dt * va;
+        s.b[k] = b + dt * vb;
+    }
+    // Torsion relative to the rim, whose spin acceleration the belt feels.
+    let acc_t = -c.k0 * s.theta - c.c0 * s.theta_rate + q_theta * c.inv_ib - spin_accel;
+    s.theta_rate += dt * acc_t;
+    s.theta += dt * s.theta_rate;
+    s.spin = spin_next;
+    s.prev_velocity = vc;
+    s.primed = true;
+
+    if !s.is_finite() {
+        *s = State::rest();
+        flags |= Flags::STATE_RESET;
+    }
+    let eps = T::from_f64(1e-3);
+    let rolling_radius = if spin_next.abs() > eps {
+        vc[0] / spin_next
+    } else {
+        flags |= Flags::NO_ROLLING_RADIUS;
+        T::ZERO
+    };
+    let _ = half;
+    Output {
+        fx,
+        fz,
+        my,
+        contact_length: c.arc * T::from_f64(f64::from(contacts)),
+        rolling_radius,
+        spin: spin_next,
+        flags: Flags(flags),
+    }
+}

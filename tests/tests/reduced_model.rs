@@ -1,0 +1,234 @@
+//! The reduced real-time model: free vibration of the discrete system against the consistent
+//! ring formula and Eq. 8, no allocation, garbage inputs, and f32 against f64.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)] // test code
+
+use ringtire::reduced::{
+    CoefficientError, Coefficients, Flags, FlatRoad, Input, Spin, State, TireParams, step,
+};
+use ringtire::{Formulation, Ring, dispersion, hz_to_rad_s, rad_s_to_hz};
+use ringtire_host_sim::reduced_host::params_from_tire;
+use ringtire_host_sim::tire_file::TireFile;
+
+const N: usize = ringtire::reduced::DEFAULT_N;
+const M: usize = ringtire::reduced::DEFAULT_M;
+
+fn params() -> (TireParams, f64) {
+    let tire = TireFile::load_or_default(None).unwrap();
+    (
+        params_from_tire(&tire).unwrap(),
+        tire.unloaded_radius.unwrap(),
+    )
+}
+
+#[test]
+fn discrete_free_vibration_matches_the_ring_and_eq8_within_half_a_percent() {
+    let (p, _) = params();
+    let ring = Ring::new(p.ring, Formulation::Consistent).unwrap();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let tors = c.discrete_torsion_hz();
+    assert!(
+        (tors / ring.mode_frequency_hz(0) - 1.0).abs() < 0.005,
+        "{tors}"
+    );
+    for spin_hz in [0.0, 5.0, 15.0] {
+        let spin = hz_to_rad_s(spin_hz);
+        for n in 1..=N {
+            let [plus, minus] = c.discrete_frequencies_hz(n, spin).unwrap();
+            let b = dispersion::fixed_frame(&ring, n as f64, spin).unwrap();
+            let (ep, em) = (rad_s_to_hz(b.plus), rad_s_to_hz(b.minus));
+            assert!(
+                (plus / ep - 1.0).abs() < 0.005,
+                "n {n} spin {spin_hz}: {plus} vs {ep}"
+            );
+            assert!(
+                (minus / em - 1.0).abs() < 0.005,
+                "n {n} spin {spin_hz}: {minus} vs {em}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_constructor_rejects_bad_rates_and_unstable_steps() {
+    let (p, _) = params();
+    assert!(matches!(
+        Coefficients::<f64, N, M>::new(&p, 500.0),
+        Err(CoefficientError::Rate(_))
+    ));
+    assert!(matches!(
+        Coefficients::<f64, N, M>::new(&p, 1_000.0),
+        Err(CoefficientError::Unstable { .. })
+    ));
+    assert!(Coefficients::<f64, 4, 16>::new(&p, 1_000.0).is_ok());
+    assert!(Coefficients::<f64, N, M>::new(&p, 50_000.0).is_ok());
+    let mut bad = p;
+    bad.belt_mass = -1.0;
+    assert!(matches!(
+        Coefficients::<f64, N, M>::new(&bad, 10_000.0),
+        Err(CoefficientError::Param(_))
+    ));
+}
+
+fn settle<T: ringtire::float::Float>(
+    c: &Coefficients<T, N, M>,
+    s: &mut State<T, N, M>,
+    z: f64,
+    steps: usize,
+) -> f64 {
+    let road = FlatRoad;
+    let input = Input {
+        spindle_position: [T::ZERO, T::from_f64(z)],
+        spindle_velocity: [T::ZERO; 2],
+        spin: Spin::Speed(T::ZERO),
+        friction: T::ONE,
+        road: &road,
+    };
+    let mut fz = 0.0;
+    for _ in 0..steps {
+        fz = step(c, s, &input).fz.to_f64();
+    }
+    fz
+}
+
+#[test]
+fn no_heap_allocation_in_1e5_steps() {
+    let (p, r0) = params();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let mut s = State::rest();
+    let road = FlatRoad;
+    let info = allocation_counter::measure(|| {
+        for i in 0..100_000 {
+            let x = i as f64 * 1e-4 * 8.0;
+            let input = Input {
+                spindle_position: [x, r0 - 0.015],
+                spindle_velocity: [8.0, 0.0],
+                spin: Spin::Torque(0.0),
+                friction: 1.0,
+                road: &road,
+            };
+            std::hint::black_box(step(&c, &mut s, &input));
+        }
+    });
+    assert_eq!(info.count_total, 0, "{info:?}");
+}
+
+#[test]
+fn garbage_inputs_never_panic_and_the_model_recovers() {
+    let (p, r0) = params();
+    let c = Coefficients::<f32, N, M>::new(&p, 10_000.0).unwrap();
+    let mut s = State::rest();
+    let reference = settle(&c, &mut s, r0 - 0.015, 30_000);
+    let mut rng = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng
+    };
+    let pick = |bits: u64| -> f32 {
+        match bits % 8 {
+            0 => f32::NAN,
+            1 => f32::INFINITY,
+            2 => -f32::INFINITY,
+            3 => f32::from_bits((bits >> 32) as u32),
+            4 => 1e30,
+            5 => -1e30,
+            _ => ((bits >> 11) as f32 / (1u64 << 53) as f32 - 0.5) * 4.0,
+        }
+    };
+    let road = FlatRoad;
+    let mut flagged = 0u32;
+    for _ in 0..1_000_000 {
+        let input = Input {
+            spindle_position: [pick(next()), pick(next())],
+            spindle_velocity: [pick(next()), pick(next())],
+            spin: if next() % 2 == 0 {
+                Spin::Speed(pick(next()))
+            } else {
+                Spin::Torque(pick(next()))
+            },
+            friction: pick(next()),
+            road: &road,
+        };
+        let o = step(&c, &mut s, &input);
+        if o.flags.has(Flags::BAD_INPUT) {
+            flagged += 1;
+        }
+        assert!(o.fx.is_finite() && o.fz.is_finite() && o.my.is_finite());
+    }
+    assert!(flagged > 500_000, "{flagged}");
+    let sum: f32 =
+        s.a.iter()
+            .chain(&s.b)
+            .chain(&s.va)
+            .chain(&s.vb)
+            .chain(&s.shear)
+            .sum::<f32>()
+            + s.theta
+            + s.theta_rate
+            + s.spin;
+    assert!(sum.is_finite());
+    // Sane inputs again: lifted off the road (which clears the tread's stuck shear, a real
+    // friction memory) and loaded again, the tire carries the same load as before.
+    settle(&c, &mut s, r0 + 0.05, 5_000);
+    let after = settle(&c, &mut s, r0 - 0.015, 30_000);
+    assert!(
+        (after - reference).abs() < 1e-3 * reference,
+        "{after} vs {reference}"
+    );
+}
+
+#[test]
+fn f32_tracks_f64() {
+    let (p, r0) = params();
+    let c64 = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let c32 = Coefficients::<f32, N, M>::new(&p, 10_000.0).unwrap();
+    let (mut s64, mut s32) = (State::rest(), State::rest());
+    let f64_ = settle(&c64, &mut s64, r0 - 0.015, 3_000);
+    let f32_ = settle(&c32, &mut s32, r0 - 0.015, 3_000);
+    assert!((f32_ - f64_).abs() < 1e-4 * f64_, "{f32_} vs {f64_}");
+    // Rolling at 30 km/h with the spin free: forces within 0.5 % of the static load.
+    let v = 30.0 / 3.6;
+    let road = FlatRoad;
+    let (mut worst, mut w0) = (0.0_f64, 0.0_f64);
+    s64.spin = v / 0.371;
+    s32.spin = (v / 0.371) as f32;
+    for i in 0..5_000 {
+        let x = i as f64 * 1e-4 * v;
+        let a = step(
+            &c64,
+            &mut s64,
+            &Input {
+                spindle_position: [x, r0 - 0.015],
+                spindle_velocity: [v, 0.0],
+                spin: Spin::Torque(0.0),
+                friction: 1.0,
+                road: &road,
+            },
+        );
+        let b = step(
+            &c32,
+            &mut s32,
+            &Input {
+                spindle_position: [x as f32, (r0 - 0.015) as f32],
+                spindle_velocity: [v as f32, 0.0],
+                spin: Spin::Torque(0.0),
+                friction: 1.0,
+                road: &road,
+            },
+        );
+        worst = worst
+            .max((a.fz - f64::from(b.fz)).abs())
+            .max((a.fx - f64::from(b.fx)).abs());
+        w0 = w0.max(a.fz.abs());
+    }
+    eprintln!(
+        "f32 against f64 over 0.5 s rolling: largest force difference {worst:.3} N of {w0:.0} N"
+    );
+    assert!(worst < 5e-3 * w0, "{worst} of {w0}");
+}
