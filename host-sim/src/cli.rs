@@ -43,6 +43,32 @@ pub enum Command {
     Envelop(EnvelopArgs),
     /// Dynamic cleat test (SAE J2730 style): spindle forces and spectra over a cleat (Figs. 13-18).
     Cleat(CleatArgs),
+    /// Export the reduced model's precomputed coefficients for firmware (Rust source, binary blob).
+    Export(crate::commands::export::ExportArgs),
+    /// Run the reduced and the full model on the same rigs and report their agreement.
+    Compare(CompareArgs),
+}
+
+/// `ringtire compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Tire file (default: the bundled P235/75R17), or bundled:NAME.
+    #[arg(long, value_name = "FILE")]
+    pub tire: Option<String>,
+    /// Reduced-model sizes N:M to compare, comma-separated (default: all supported).
+    #[arg(long, value_name = "N:M,...", value_delimiter = ',')]
+    pub sizes: Vec<String>,
+    /// Cleat speeds [km/h].
+    #[arg(
+        long,
+        value_name = "KMH,...",
+        value_delimiter = ',',
+        default_value = "20,30,40,45,60"
+    )]
+    pub speeds: Vec<f64>,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which tire model runs a rig.
@@ -50,6 +76,8 @@ pub enum Command {
 pub enum ModelArg {
     /// The full nonlinear flexible-belt model.
     Full,
+    /// The real-time reduced model (ring modes plus footprint contact), f64.
+    Reduced,
 }
 
 /// Options every rig shares.
@@ -64,6 +92,15 @@ pub struct RigCommon {
     /// Belt segments of the full model.
     #[arg(long, value_name = "N", default_value_t = crate::full::params::DEFAULT_SEGMENTS)]
     pub segments: usize,
+    /// Ring modes N of the reduced model (with --model reduced).
+    #[arg(long, value_name = "N", default_value_t = ringtire::reduced::DEFAULT_N)]
+    pub modes: usize,
+    /// Contact elements M of the reduced model (with --model reduced).
+    #[arg(long, value_name = "M", default_value_t = ringtire::reduced::DEFAULT_M)]
+    pub elements: usize,
+    /// Step rate of the reduced model [Hz] (with --model reduced).
+    #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
+    pub rate_hz: f64,
     /// Time step [s], e.g. "10 us" (default: 10 us, or 80 % of the stability limit if smaller).
     #[arg(long, value_name = "S")]
     pub dt: Option<String>,

@@ -161,6 +161,11 @@ pub(crate) fn discrete_mode<T: Float>(kdt2: T, x: T) -> (T, T) {
 /// the window (±0.3 rad with the default ±0.5 rad), beyond the largest rated load.
 const LOADED_FRACTION: f64 = 0.6;
 
+/// Highest wave number summed in the residual flexibility.
+const RESIDUAL_MODES: usize = 4096;
+/// Weight of the residual flexibility (1: the full point-load compliance of the truncated modes).
+const RESIDUAL_WEIGHT: f64 = 1.0;
+
 /// Spins checked for stability: 0 to the maximum in this many steps.
 const SPIN_CHECKS: usize = 24;
 
@@ -344,7 +349,25 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         }
         let arc = r * dphi;
         let area = arc * p.tread_width;
-        let kn = p.tread_radial_stiffness * area;
+        // Residual (static) flexibility of the truncated modes n > N under a radial point load,
+        // Σ 1/(M_n·ŵ_n²), in series with each element's tread: the belt's local compliance
+        // that the retained modes miss.
+        let mut c_res = 0.0;
+        for n in (N + 1)..=RESIDUAL_MODES {
+            let nf = n as f64;
+            let n2 = nf * nf;
+            let wn2 = {
+                let c = p.ring;
+                (c.c_b * n2 * (n2 - 1.0) * (n2 - 1.0)
+                    + c.c_i * n2 * (n2 - 1.0)
+                    + c.c_r * n2
+                    + c.c_t)
+                    / (n2 + 1.0)
+            };
+            c_res += 2.0 * n2 / (mb * (n2 + 1.0) * wn2);
+        }
+        let kn_tread = p.tread_radial_stiffness * area;
+        let kn = kn_tread / (1.0 + kn_tread * c_res * RESIDUAL_WEIGHT);
         let ks = p.tread_shear_stiffness * area;
         let coeffs = Self {
             dt: T::from_f64(dt),

@@ -2,6 +2,7 @@
 
 pub mod dispersion;
 pub mod envelope;
+pub mod export;
 pub mod fit;
 pub mod modes;
 pub mod rigid_ring;
@@ -26,5 +27,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Static(a) => crate::rigs::static_rig::run(a),
         Command::Envelop(a) => crate::rigs::envelop::run(a),
         Command::Cleat(a) => crate::rigs::cleat::run(a),
+        Command::Export(a) => export::run(a),
+        Command::Compare(a) => crate::rigs::compare::run(a),
     }
 }

@@ -190,6 +190,12 @@ impl Cleat {
     pub fn max_height(&self) -> f64 {
         self.max_height
     }
+
+    /// The height table: start (m), step (m) and heights (m).
+    #[must_use]
+    pub fn samples(&self) -> (f64, f64, &[f64]) {
+        (self.s0, self.step, &self.heights)
+    }
 }
 
 /// The base surface.

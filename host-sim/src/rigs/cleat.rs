@@ -398,36 +398,76 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         None => Surface::Flat,
     };
     let shape = shape(args)?;
-    let mut rig = super::setup(&args.rig, ModelOptions::default())?;
-    let model = &mut rig.model;
-    out.human(&format!(
-        "cleat rig, {} ({}): full model, N_s = {}, dt = {:.1} us; {:?} cleat, {}, spindle at the height of {:.0} N, wheel free",
-        rig.tire.name,
-        rig.tire.file,
-        model.params.segments,
-        model.dt() * 1e6,
-        shape,
-        match surface { Surface::Flat => "flat road".to_owned(), Surface::Drum { radius, .. } => format!("drum of radius {radius} m") },
-        args.preload
-    ));
-    let prep = prepare(model, surface, args.preload)?;
-    let rigid = rigid_belt_prediction(model, prep.footprint_stiffness);
-    out.human(&format!(
-        "preload {:.0} N at deflection {:.2} mm; footprint shear stiffness KFP = {:.3e} N/m, IW = {} kg m^2 -> 3-DOF rigid belt (Eq. 22): {}",
-        prep.load,
-        prep.deflection * 1e3,
-        prep.footprint_stiffness,
-        model.params.wheel_inertia,
-        rigid.map_or("-".into(), |f| format!("{:.1} Hz and {:.1} Hz", f[0], f[1]))
-    ));
-    let pb = super::progress(speeds.len() as u64, "cleat");
-    let mut runs = Vec::new();
-    for &v in &speeds {
-        pb.set_message(format!("{v:.0} km/h"));
-        runs.push(run_speed(model, &prep, surface, &shape, v / 3.6)?);
-        pb.inc(1);
-    }
-    pb.finish_and_clear();
+    let (tire_name, runs, header) = if args.rig.model == crate::cli::ModelArg::Reduced {
+        if surface != Surface::Flat {
+            return Err(Error::option(
+                "--drum-radius",
+                "the reduced model runs on a flat road",
+            ));
+        }
+        let mut su = super::reduced::setup(&args.rig)?;
+        let (n, m) = su.model.size();
+        out.human(&format!(
+            "cleat rig, {} ({}): reduced model, N = {n}, M = {m}, {} Hz; {:?} cleat, flat road, spindle at the height of {:.0} N, wheel free",
+            su.tire.name, su.tire.file, args.rig.rate_hz, shape, args.preload
+        ));
+        let mut runs = Vec::new();
+        for &v in &speeds {
+            runs.push(super::reduced::cleat_run(
+                &mut su,
+                args.preload,
+                &shape,
+                v / 3.6,
+            )?);
+        }
+        (
+            su.tire.name.clone(),
+            runs,
+            json!({"model": "reduced", "n": n, "m": m, "rate_hz": args.rig.rate_hz}),
+        )
+    } else {
+        let mut rig = super::setup(&args.rig, ModelOptions::default())?;
+        let model = &mut rig.model;
+        out.human(&format!(
+            "cleat rig, {} ({}): full model, N_s = {}, dt = {:.1} us; {:?} cleat, {}, spindle at the height of {:.0} N, wheel free",
+            rig.tire.name,
+            rig.tire.file,
+            model.params.segments,
+            model.dt() * 1e6,
+            shape,
+            match surface { Surface::Flat => "flat road".to_owned(), Surface::Drum { radius, .. } => format!("drum of radius {radius} m") },
+            args.preload
+        ));
+        let prep = prepare(model, surface, args.preload)?;
+        let rigid = rigid_belt_prediction(model, prep.footprint_stiffness);
+        out.human(&format!(
+            "preload {:.0} N at deflection {:.2} mm; footprint shear stiffness KFP = {:.3e} N/m, IW = {} kg m^2 -> 3-DOF rigid belt (Eq. 22): {}",
+            prep.load,
+            prep.deflection * 1e3,
+            prep.footprint_stiffness,
+            model.params.wheel_inertia,
+            rigid.map_or("-".into(), |f| format!("{:.1} Hz and {:.1} Hz", f[0], f[1]))
+        ));
+        let pb = super::progress(speeds.len() as u64, "cleat");
+        let mut runs = Vec::new();
+        for &v in &speeds {
+            pb.set_message(format!("{v:.0} km/h"));
+            runs.push(run_speed(model, &prep, surface, &shape, v / 3.6)?);
+            pb.inc(1);
+        }
+        pb.finish_and_clear();
+        let header = json!({
+            "model": "full",
+            "segments": model.params.segments,
+            "dt_s": model.dt(),
+            "preload_n": prep.load,
+            "deflection_m": prep.deflection,
+            "footprint_stiffness_n_m": prep.footprint_stiffness,
+            "wheel_inertia_kg_m2": model.params.wheel_inertia,
+            "rigid_belt_hz": rigid,
+        });
+        (rig.tire.name.clone(), runs, header)
+    };
     let mut t = Table::new(&[
         "speed (km/h)",
         "Fz peaks 15-150 Hz",
@@ -481,17 +521,17 @@ pub fn run(args: &CleatArgs) -> Result<()> {
             out.human(&format!("{:.0} km/h: {}-{} Hz band-passed Fx-Fz orbit turns {sense} (signed-area ratio {ratio:+.2})", r.speed * 3.6, o[0], o[1]));
         }
     }
-    out.json(&json!({
-        "tire": rig.tire.name,
-        "segments": model.params.segments,
-        "dt_s": model.dt(),
-        "preload_n": prep.load,
-        "deflection_m": prep.deflection,
-        "footprint_stiffness_n_m": prep.footprint_stiffness,
-        "wheel_inertia_kg_m2": model.params.wheel_inertia,
-        "rigid_belt_hz": rigid,
-        "runs": js,
-    }));
+    let label = if args.rig.model == crate::cli::ModelArg::Reduced {
+        "reduced model"
+    } else {
+        "full model"
+    };
+    let mut doc = header;
+    if let Some(o) = doc.as_object_mut() {
+        o.insert("tire".into(), json!(tire_name));
+        o.insert("runs".into(), json!(js));
+    }
+    out.json(&doc);
     if let Some(path) = &args.rig.csv {
         let hs: Vec<super::History> = runs
             .iter()
@@ -524,13 +564,13 @@ pub fn run(args: &CleatArgs) -> Result<()> {
                     title: format!(
                         "Cleat at {:.0} km/h, {} (Figs. 13/14)",
                         r.speed * 3.6,
-                        rig.tire.name
+                        tire_name
                     ),
                     x_label: "time from the cleat under the wheel centre (s)".into(),
                     y_label: "spindle force (N)".into(),
                     series: vec![
-                        Series::new("Fz, full model", sel(2), Style::Line),
-                        Series::new("Fx, full model", sel(1), Style::Line),
+                        Series::new(format!("Fz, {label}"), sel(2), Style::Line),
+                        Series::new(format!("Fx, {label}"), sel(1), Style::Line),
                     ],
                 },
             )?;
@@ -549,13 +589,13 @@ pub fn run(args: &CleatArgs) -> Result<()> {
                     title: format!(
                         "Spectra over the cleat passage at {:.0} km/h, {}",
                         r.speed * 3.6,
-                        rig.tire.name
+                        tire_name
                     ),
                     x_label: "frequency (Hz)".into(),
                     y_label: "amplitude (N)".into(),
                     series: vec![
-                        Series::new("Fz, full model", band(&a.fz_spectrum), Style::Line),
-                        Series::new("Fx, full model", band(&a.fx_spectrum), Style::Line),
+                        Series::new(format!("Fz, {label}"), band(&a.fz_spectrum), Style::Line),
+                        Series::new(format!("Fx, {label}"), band(&a.fx_spectrum), Style::Line),
                     ],
                 },
             )?;
@@ -587,7 +627,7 @@ pub fn run(args: &CleatArgs) -> Result<()> {
                     &Chart {
                         title: format!(
                             "{name} spectrum against speed (Fig. 17 waterfall), {}",
-                            rig.tire.name
+                            tire_name
                         ),
                         x_label: "frequency (Hz)".into(),
                         y_label: format!("{name} amplitude (N)"),
@@ -614,7 +654,7 @@ pub fn run(args: &CleatArgs) -> Result<()> {
                 &Chart {
                     title: format!(
                         "{}-{} Hz band-passed force orbit (Fig. 18), {}",
-                        o[0], o[1], rig.tire.name
+                        o[0], o[1], tire_name
                     ),
                     x_label: "Fx (N)".into(),
                     y_label: "Fz (N)".into(),

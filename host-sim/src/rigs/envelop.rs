@@ -56,18 +56,24 @@ impl Envelopment {
         self.fz.iter().map(|f| f / self.fz0).collect()
     }
 
-    /// The summary figures, from the curve smoothed by a ±3 mm moving average (the tread
-    /// elements' discreteness leaves a ripple of a few per cent).
+    /// `Fz/Fz0` smoothed by a moving average of ±`half_width` (m): the tread elements'
+    /// discreteness leaves a ripple of a few per cent.
     #[must_use]
-    pub fn metrics(&self) -> EnvelopmentMetrics {
+    pub fn smoothed_ratio(&self, half_width: f64) -> Vec<f64> {
         let raw = self.ratio();
-        let half = (3e-3 / BIN).round() as usize;
-        let r: Vec<f64> = (0..raw.len())
+        let half = (half_width / BIN).round() as usize;
+        (0..raw.len())
             .map(|i| {
                 let (a, b) = (i.saturating_sub(half), (i + half + 1).min(raw.len()));
                 raw[a..b].iter().sum::<f64>() / (b - a) as f64
             })
-            .collect();
+            .collect()
+    }
+
+    /// The summary figures, from the curve smoothed over ±3 mm.
+    #[must_use]
+    pub fn metrics(&self) -> EnvelopmentMetrics {
+        let r = self.smoothed_ratio(3e-3);
         let peak_ratio = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let centre: Vec<f64> = self
             .x
@@ -193,15 +199,29 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
     if args.preloads.is_empty() || args.preloads.iter().any(|p| !(p.is_finite() && *p > 0.0)) {
         return Err(Error::option("--preloads", "give one or more loads > 0 N"));
     }
-    let mut rig = super::setup(&args.rig, ModelOptions::default())?;
-    out.human(&format!(
-        "envelop rig, {} ({}): full model, N_s = {}, dt = {:.1} us; {} mm square cleat at {} m/s, spindle height fixed at each preload, wheel free",
-        rig.tire.name, rig.tire.file, rig.model.params.segments, rig.model.dt() * 1e6, h * 1e3, args.speed
-    ));
     let mut curves = Vec::new();
-    for &p in &args.preloads {
-        curves.push(run_one(&mut rig.model, p, h, args.speed)?);
-    }
+    let tire_name = if args.rig.model == crate::cli::ModelArg::Reduced {
+        let mut su = super::reduced::setup(&args.rig)?;
+        let (n, m) = su.model.size();
+        out.human(&format!(
+            "envelop rig, {} ({}): reduced model, N = {n}, M = {m}, {} Hz; {} mm square cleat at {} m/s, spindle height fixed at each preload, wheel free",
+            su.tire.name, su.tire.file, args.rig.rate_hz, h * 1e3, args.speed
+        ));
+        for &p in &args.preloads {
+            curves.push(super::reduced::envelop_one(&mut su, p, h, args.speed)?);
+        }
+        su.tire.name.clone()
+    } else {
+        let mut rig = super::setup(&args.rig, ModelOptions::default())?;
+        out.human(&format!(
+            "envelop rig, {} ({}): full model, N_s = {}, dt = {:.1} us; {} mm square cleat at {} m/s, spindle height fixed at each preload, wheel free",
+            rig.tire.name, rig.tire.file, rig.model.params.segments, rig.model.dt() * 1e6, h * 1e3, args.speed
+        ));
+        for &p in &args.preloads {
+            curves.push(run_one(&mut rig.model, p, h, args.speed)?);
+        }
+        rig.tire.name.clone()
+    };
     let mut t = Table::new(&[
         "preload (N)",
         "deflection (mm)",
@@ -229,9 +249,7 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
     }
     out.human(&t.render());
     out.human("paper (Figs. 10, 11): above 180 % at 2670 N; a local minimum with the cleat at the centre from 6230 N; near 100 % at high load");
-    out.json(
-        &json!({ "tire": rig.tire.name, "cleat_m": h, "speed_m_s": args.speed, "preloads": js }),
-    );
+    out.json(&json!({ "tire": tire_name, "cleat_m": h, "speed_m_s": args.speed, "preloads": js }));
     if let Some(path) = &args.rig.csv {
         let hs: Vec<super::History> = curves
             .iter()
@@ -275,7 +293,7 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
                 title: format!(
                     "Quasistatic envelopment of a {} mm cleat, {} (Fig. 11)",
                     h * 1e3,
-                    rig.tire.name
+                    tire_name
                 ),
                 x_label: "wheel centre minus cleat position (mm)".into(),
                 y_label: "Fz / preload (-)".into(),
@@ -298,7 +316,7 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
                 title: format!(
                     "Quasistatic envelopment of a {} mm cleat, {} (Fig. 10)",
                     h * 1e3,
-                    rig.tire.name
+                    tire_name
                 ),
                 x_label: "wheel centre minus cleat position (mm)".into(),
                 y_label: "vertical force Fz (N)".into(),

@@ -5,8 +5,10 @@
 //! moment that the tire applies to the spindle, in ISO 8855 axes (x forward, z up), SI units.
 
 pub mod cleat;
+pub mod compare;
 pub mod envelop;
 pub mod modal;
+pub mod reduced;
 pub mod settle;
 pub mod static_rig;
 

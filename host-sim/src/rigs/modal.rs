@@ -208,6 +208,9 @@ pub fn run(args: &ModalArgs) -> Result<()> {
         return Err(Error::option("--duration", "must be at least 0.2 s"));
     }
     let rotating_run = args.spin_hz > 0.0;
+    if args.rig.model == crate::cli::ModelArg::Reduced {
+        return run_reduced(args, &out);
+    }
     let mut rig = super::setup(
         &args.rig,
         ModelOptions {
@@ -345,6 +348,92 @@ pub fn run(args: &ModalArgs) -> Result<()> {
                 series,
             },
         )?;
+    }
+    Ok(())
+}
+
+/// The reduced model's modal rig: the frequencies of its discrete transition matrix (no
+/// contact), each against the consistent ring formula or Eq. 8.
+fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
+    let su = super::reduced::setup(&args.rig)?;
+    let (n_modes, m) = su.model.size();
+    let ring = Ring::new(su.tire.ring.coefficients(), Formulation::Consistent)
+        .map_err(|e| Error::Model(e.to_string()))?;
+    out.human(&format!(
+        "modal rig, {} ({}): reduced model, N = {n_modes}, M = {m}, {} Hz; frequencies of the discrete transition matrix, fixed spindle, no contact",
+        su.tire.name, su.tire.file, args.rig.rate_hz
+    ));
+    let spin = hz_to_rad_s(args.spin_hz);
+    let max = (args.max_wave_number as usize).min(n_modes);
+    let mut results = Vec::new();
+    if spin == 0.0 {
+        results.push(ModalResult {
+            wave_number: 0,
+            branch: "standing",
+            frequency_hz: su.model.discrete_torsion_hz(),
+            reference_hz: ring.mode_frequency_hz(0),
+            damping_ratio: None,
+        });
+    }
+    for n in 1..=max {
+        let Some([plus, minus]) = su.model.discrete_frequencies_hz(n, spin) else {
+            continue;
+        };
+        if spin == 0.0 {
+            results.push(ModalResult {
+                wave_number: n as u32,
+                branch: "standing",
+                frequency_hz: plus,
+                reference_hz: ring.mode_frequency_hz(n as u32),
+                damping_ratio: None,
+            });
+        } else {
+            let b = dispersion::fixed_frame(&ring, n as f64, spin)
+                .map_err(|e| Error::Model(e.to_string()))?;
+            results.push(ModalResult {
+                wave_number: n as u32,
+                branch: "plus",
+                frequency_hz: plus,
+                reference_hz: rad_s_to_hz(b.plus),
+                damping_ratio: None,
+            });
+            results.push(ModalResult {
+                wave_number: n as u32,
+                branch: "minus",
+                frequency_hz: minus,
+                reference_hz: rad_s_to_hz(b.minus),
+                damping_ratio: None,
+            });
+        }
+    }
+    let mut t = Table::new(&[
+        "n",
+        "branch",
+        "reduced model (Hz)",
+        "ring formula (Hz)",
+        "error (%)",
+    ]);
+    for r in &results {
+        t.row(vec![
+            r.wave_number.to_string(),
+            r.branch.to_owned(),
+            format!("{:.3}", r.frequency_hz),
+            format!("{:.3}", r.reference_hz),
+            format!("{:+.4}", 100.0 * (r.frequency_hz / r.reference_hz - 1.0)),
+        ]);
+    }
+    out.human(&t.render());
+    out.json(&json!({
+        "tire": su.tire.name,
+        "model": "reduced",
+        "n": n_modes,
+        "m": m,
+        "rate_hz": args.rig.rate_hz,
+        "spin_hz": args.spin_hz,
+        "modes": results.iter().map(result_json).collect::<Vec<_>>(),
+    }));
+    if args.rig.csv.is_some() || args.rig.common.plot.is_some() {
+        out.warn("the reduced modal rig reports the discrete system's frequencies only; --csv and --plot write nothing");
     }
     Ok(())
 }

@@ -95,27 +95,27 @@ pub fn max_deflection(model: &FullModel) -> f64 {
     model.params.tread_thickness + model.params.sidewall_height()
 }
 
-/// Finds and settles the spindle height that carries `preload` (N) on `road` under
-/// displacement control. Returns the settled state, its deflection (m) and its output.
+/// Finds the deflection (m) at which `eval(deflection)` (the settled vertical force, N) equals
+/// `preload`: a 5 mm bracket search from zero, then secant steps to 0.1 %. `dmax` is the
+/// structure's limit, tread plus sidewall. Returns the deflection and the last force.
 ///
 /// # Errors
-/// A preload that needs a deflection beyond the tread plus the sidewall, or divergence.
-pub fn preload(model: &mut FullModel, road: &Road, preload: f64) -> Result<(State, f64, Output)> {
+/// A preload that needs more than 80 % of `dmax`, a bad preload, or `eval`'s error.
+pub fn search_deflection(
+    preload: f64,
+    dmax: f64,
+    mut eval: impl FnMut(f64) -> Result<f64>,
+) -> Result<(f64, f64)> {
     if !(preload.is_finite() && preload > 0.0) {
         return Err(Error::option(
             "--preload",
             format!("{preload} N must be finite and > 0"),
         ));
     }
-    let r0 = model.params.unloaded_radius;
-    let mut s = model.initial_state([0.0, r0], [0.0, 0.0], 0.0);
-    let dmax = max_deflection(model);
     let limit = 0.8 * dmax;
-    // Coarse bracket.
-    let mut d_lo = 0.0;
-    let mut f_lo = 0.0;
+    let (mut d_lo, mut f_lo) = (0.0, 0.0);
     let mut d = 0.005;
-    let mut out;
+    let mut f;
     loop {
         if d > limit {
             return Err(Error::Model(format!(
@@ -124,32 +124,48 @@ pub fn preload(model: &mut FullModel, road: &Road, preload: f64) -> Result<(Stat
                 dmax * 1e3
             )));
         }
-        out = at_deflection(model, &mut s, road, d)?;
-        if out.fz >= preload {
+        f = eval(d)?;
+        if f >= preload {
             break;
         }
         d_lo = d;
-        f_lo = out.fz;
+        f_lo = f;
         d += 0.005;
     }
-    // Secant refinement.
-    let (mut d_hi, mut f_hi) = (d, out.fz);
+    let (mut d_hi, mut f_hi) = (d, f);
+    let mut dn = d;
     for _ in 0..8 {
-        let dn = d_lo + (preload - f_lo) * (d_hi - d_lo) / (f_hi - f_lo);
-        out = at_deflection(model, &mut s, road, dn)?;
-        if (out.fz - preload).abs() < 1e-3 * preload {
-            return Ok((s, dn, out));
+        dn = d_lo + (preload - f_lo) * (d_hi - d_lo) / (f_hi - f_lo);
+        f = eval(dn)?;
+        if (f - preload).abs() < 1e-3 * preload {
+            break;
         }
-        if out.fz < preload {
+        if f < preload {
             d_lo = dn;
-            f_lo = out.fz;
+            f_lo = f;
         } else {
             d_hi = dn;
-            f_hi = out.fz;
+            f_hi = f;
         }
     }
-    let dfin = model.params.unloaded_radius - s.center[1];
-    Ok((s, dfin, out))
+    Ok((dn, f))
+}
+
+/// Finds and settles the spindle height that carries `preload` (N) on `road` under
+/// displacement control. Returns the settled state, its deflection (m) and its output.
+///
+/// # Errors
+/// A preload that needs a deflection beyond the tread plus the sidewall, or divergence.
+pub fn preload(model: &mut FullModel, road: &Road, preload: f64) -> Result<(State, f64, Output)> {
+    let r0 = model.params.unloaded_radius;
+    let mut s = model.initial_state([0.0, r0], [0.0, 0.0], 0.0);
+    let dmax = max_deflection(model);
+    let mut out = Output::default();
+    let (d, _) = search_deflection(preload, dmax, |d| {
+        out = at_deflection(model, &mut s, road, d)?;
+        Ok(out.fz)
+    })?;
+    Ok((s, d, out))
 }
 
 /// Spindle mass of the force-controlled preload, kg (a light hub; only the settling uses it).

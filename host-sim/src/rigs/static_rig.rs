@@ -38,6 +38,9 @@ pub struct AtPreload {
     pub footprint_stiffness: f64,
 }
 
+/// Half-width of the central difference of the vertical stiffness, m.
+pub const STIFFNESS_STEP: f64 = 2e-3;
+
 /// Sweeps the deflection in steps of `step` until the load exceeds `max_load`.
 ///
 /// # Errors
@@ -74,14 +77,15 @@ pub fn sweep(model: &mut FullModel, step: f64, max_load: f64) -> Result<Vec<Stat
     Ok(pts)
 }
 
-/// Settles at the preload, and takes the stiffness from two settled points 0.5 mm either side.
+/// Settles at the preload, and takes the stiffness from two settled points 2 mm either side
+/// (wide enough to average over the tread elements entering the footprint).
 ///
 /// # Errors
 /// As [`settle::preload`].
 pub fn at_preload(model: &mut FullModel, preload: f64) -> Result<AtPreload> {
     let road = Road::flat();
     let (mut s, d, o) = settle::preload(model, &road, preload)?;
-    let h = 0.5e-3;
+    let h = STIFFNESS_STEP;
     let lo = settle::at_deflection(model, &mut s, &road, d - h)?;
     let hi = settle::at_deflection(model, &mut s, &road, d + h)?;
     Ok(AtPreload {
@@ -109,14 +113,56 @@ pub fn run(args: &StaticArgs) -> Result<()> {
     if !(args.max_load.is_finite() && args.max_load > 0.0) {
         return Err(Error::option("--max-load", "must be > 0"));
     }
-    let mut rig = super::setup(&args.rig, ModelOptions::default())?;
-    let model = &mut rig.model;
-    out.human(&format!(
-        "static rig, {} ({}): full model, N_s = {}, dt = {:.1} us; displacement control on a flat road, each point settled",
-        rig.tire.name, rig.tire.file, model.params.segments, model.dt() * 1e6
-    ));
-    let pts = sweep(model, step, args.max_load)?;
-    let p = at_preload(model, args.preload)?;
+    let reduced = args.rig.model == crate::cli::ModelArg::Reduced;
+    let (tire_name, pts, p, force, header) = if reduced {
+        let mut su = super::reduced::setup(&args.rig)?;
+        let (n, m) = su.model.size();
+        out.human(&format!(
+            "static rig, {} ({}): reduced model, N = {n}, M = {m}, {} Hz; displacement control on a flat road, each point settled",
+            su.tire.name, su.tire.file, args.rig.rate_hz
+        ));
+        if args.force_control {
+            out.warn("--force-control is implemented for the full model only");
+        }
+        let pts = super::reduced::sweep(&mut su, step, args.max_load)?;
+        let p = super::reduced::at_preload(&mut su, args.preload)?;
+        (
+            su.tire.name.clone(),
+            pts,
+            p,
+            None,
+            json!({"model": "reduced", "n": n, "m": m, "rate_hz": args.rig.rate_hz}),
+        )
+    } else {
+        let mut rig = super::setup(&args.rig, ModelOptions::default())?;
+        let model = &mut rig.model;
+        out.human(&format!(
+            "static rig, {} ({}): full model, N_s = {}, dt = {:.1} us; displacement control on a flat road, each point settled",
+            rig.tire.name, rig.tire.file, model.params.segments, model.dt() * 1e6
+        ));
+        let pts = sweep(model, step, args.max_load)?;
+        let p = at_preload(model, args.preload)?;
+        let force = if args.force_control {
+            let (_, d, o) = settle::preload_force_control(model, &Road::flat(), args.preload)?;
+            out.human(&format!(
+                "force control: {:.0} N settles at a deflection of {:.2} mm (displacement control: {:.2} mm)",
+                o.fz,
+                d * 1e3,
+                p.deflection * 1e3
+            ));
+            Some(json!({"fz_n": o.fz, "deflection_m": d}))
+        } else {
+            None
+        };
+        let header =
+            json!({"model": "full", "segments": model.params.segments, "dt_s": model.dt()});
+        (rig.tire.name.clone(), pts, p, force, header)
+    };
+    let label = if reduced {
+        "reduced model"
+    } else {
+        "full model"
+    };
     let mut t = Table::new(&[
         "deflection (mm)",
         "Fz (N)",
@@ -140,23 +186,10 @@ pub fn run(args: &StaticArgs) -> Result<()> {
         p.contact_length * 1e3,
         p.footprint_stiffness
     ));
-    let force = if args.force_control {
-        let (_, d, o) = settle::preload_force_control(model, &Road::flat(), args.preload)?;
-        out.human(&format!(
-            "force control: {:.0} N settles at a deflection of {:.2} mm (displacement control: {:.2} mm)",
-            o.fz,
-            d * 1e3,
-            p.deflection * 1e3
-        ));
-        Some(json!({"fz_n": o.fz, "deflection_m": d}))
-    } else {
-        None
-    };
-    out.json(&json!({
+    let mut doc = header;
+    let body = json!({
         "force_control": force,
-        "tire": rig.tire.name,
-        "segments": model.params.segments,
-        "dt_s": model.dt(),
+        "tire": tire_name,
         "sweep": pts.iter().map(|q| json!({
             "deflection_m": q.deflection, "fz_n": q.fz, "contact_length_m": q.contact_length, "footprint_stiffness_n_m": q.footprint_stiffness,
         })).collect::<Vec<_>>(),
@@ -164,7 +197,11 @@ pub fn run(args: &StaticArgs) -> Result<()> {
             "fz_n": p.load, "deflection_m": p.deflection, "vertical_stiffness_n_m": p.stiffness,
             "contact_length_m": p.contact_length, "footprint_stiffness_n_m": p.footprint_stiffness,
         },
-    }));
+    });
+    if let (Some(o), Some(b)) = (doc.as_object_mut(), body.as_object()) {
+        o.extend(b.clone());
+    }
+    out.json(&doc);
     if let Some(path) = &args.rig.csv {
         let mut h = super::History::new(&["deflection_m", "contact_length_m"]);
         for q in &pts {
@@ -181,15 +218,11 @@ pub fn run(args: &StaticArgs) -> Result<()> {
         plot::line_chart(
             path,
             &Chart {
-                title: format!("Static load-deflection, {} (full model)", rig.tire.name),
+                title: format!("Static load-deflection, {tire_name} ({label})"),
                 x_label: "deflection (mm)".into(),
                 y_label: "vertical force Fz (N)".into(),
                 series: vec![Series::new(
-                    format!(
-                        "full model, {:.0} kN/m at {:.0} N",
-                        p.stiffness / 1e3,
-                        p.load
-                    ),
+                    format!("{label}, {:.0} kN/m at {:.0} N", p.stiffness / 1e3, p.load),
                     pts.iter().map(|q| (q.deflection * 1e3, q.fz)).collect(),
                     Style::LineMarkers,
                 )],

@@ -1,0 +1,232 @@
+//! `ringtire compare`: the reduced model against the full model on the same rigs.
+//!
+//! Metrics (issue: reduced model): static vertical stiffness and contact length at 4450 N;
+//! the largest difference of the normalised envelopment curves at the five preloads; and for
+//! each cleat speed the NRMSE of Fz and Fx over the passage (RMS difference over the full
+//! model's peak-to-peak), the largest distance from each dominant full-model peak (15-150 Hz) to
+//! the nearest reduced-model peak, and the relative difference of the largest force excursions.
+
+use super::cleat::{self, CleatRun};
+use super::envelop;
+use super::reduced::{self as red, ReducedSetup};
+use super::static_rig;
+use crate::cli::CompareArgs;
+use crate::error::{Error, Result};
+use crate::full::{CleatShape, FullModel, FullParams, ModelOptions, Surface};
+use crate::output::{Out, Table};
+use crate::reduced_host;
+use crate::signal;
+use crate::tire_file::TireFile;
+use serde_json::{Value, json};
+
+const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
+const WINDOW: (f64, f64) = (-0.1, 0.5);
+
+/// Cleat agreement at one speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CleatAgreement {
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// NRMSE of Fz.
+    pub nrmse_fz: f64,
+    /// NRMSE of Fx.
+    pub nrmse_fx: f64,
+    /// Largest peak-frequency distance, Hz.
+    pub peak_hz: f64,
+    /// Largest relative difference of the force excursions.
+    pub peak_force: f64,
+}
+
+fn window(r: &CleatRun) -> Vec<[f64; 6]> {
+    r.samples
+        .iter()
+        .filter(|s| s[0] >= WINDOW.0 && s[0] <= WINDOW.1)
+        .copied()
+        .collect()
+}
+
+/// Compares two cleat runs on the same time grid.
+#[must_use]
+pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
+    let (a, b) = (window(full), window(reduced));
+    let n = a.len().min(b.len());
+    let col = |w: &[[f64; 6]], k: usize| w.iter().take(n).map(|s| s[k]).collect::<Vec<_>>();
+    let nr = |k: usize| signal::nrmse(&col(&a, k), &col(&b, k)).unwrap_or(f64::INFINITY);
+    let (fa, fb) = (full.analyse(), reduced.analyse());
+    let mut peak_hz: f64 = 0.0;
+    for (pa, pb) in [(&fa.fz_peaks, &fb.fz_peaks), (&fa.fx_peaks, &fb.fx_peaks)] {
+        for p in pa.iter().take(2) {
+            let d = pb
+                .iter()
+                .map(|q| (q.frequency_hz - p.frequency_hz).abs())
+                .fold(f64::INFINITY, f64::min);
+            peak_hz = peak_hz.max(d);
+        }
+    }
+    let exc = |x: &[f64; 4], steady: [f64; 2]| {
+        [
+            x[0] - steady[1],
+            steady[1] - x[1],
+            x[2] - steady[0],
+            steady[0] - x[3],
+        ]
+    };
+    let (ea, eb) = (
+        exc(&fa.extremes, full.steady),
+        exc(&fb.extremes, reduced.steady),
+    );
+    let peak_force = ea
+        .iter()
+        .zip(&eb)
+        .map(|(x, y)| ((y - x) / x).abs())
+        .fold(0.0, f64::max);
+    CleatAgreement {
+        speed_kmh: full.speed * 3.6,
+        nrmse_fz: nr(2),
+        nrmse_fx: nr(1),
+        peak_hz,
+        peak_force,
+    }
+}
+
+/// Largest difference of the normalised curves, both smoothed over ±5 mm (both models' tread
+/// discretisation ripples at a few mm).
+fn max_curve_diff(a: &envelop::Envelopment, b: &envelop::Envelopment) -> f64 {
+    let (ra, rb) = (a.smoothed_ratio(5e-3), b.smoothed_ratio(5e-3));
+    a.x.iter()
+        .zip(&ra)
+        .map(|(x, r)| {
+            let j =
+                b.x.iter()
+                    .enumerate()
+                    .min_by(|p, q| (p.1 - x).abs().total_cmp(&(q.1 - x).abs()))
+                    .map_or(0, |(j, _)| j);
+            (r - rb.get(j).copied().unwrap_or(f64::NAN)).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+fn parse_sizes(v: &[String]) -> Result<Vec<(usize, usize)>> {
+    if v.is_empty() {
+        return Ok(reduced_host::SIZES.to_vec());
+    }
+    v.iter()
+        .map(|s| {
+            let mut it = s.split(':').map(|x| x.trim().parse::<usize>());
+            match (it.next(), it.next(), it.next()) {
+                (Some(Ok(n)), Some(Ok(m)), None) => Ok((n, m)),
+                _ => Err(Error::option("--sizes", format!("{s:?}: expected N:M"))),
+            }
+        })
+        .collect()
+}
+
+/// Runs `ringtire compare`.
+///
+/// # Errors
+/// Setup errors of either model.
+#[allow(clippy::too_many_lines)]
+pub fn run(args: &CompareArgs) -> Result<()> {
+    let out = Out { json: args.json };
+    let sizes = parse_sizes(&args.sizes)?;
+    let tire = TireFile::load_or_default(args.tire.as_deref())?;
+    let fp = FullParams::from_tire(&tire, crate::full::params::DEFAULT_SEGMENTS)?;
+    let mut full = FullModel::new(fp, ModelOptions::default())?;
+    out.human(&format!(
+        "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at 10 kHz",
+        tire.name,
+        tire.file,
+        full.params.segments,
+        full.dt() * 1e6
+    ));
+    let pb = super::progress(3, "full model");
+    let fs = static_rig::at_preload(&mut full, 4450.0)?;
+    pb.inc(1);
+    let fenv: Vec<_> = PRELOADS
+        .iter()
+        .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
+        .collect::<Result<_>>()?;
+    pb.inc(1);
+    let shape = CleatShape::Semicircular { radius: 0.01 };
+    let prep = cleat::prepare(&mut full, Surface::Flat, 4450.0)?;
+    let fcl: Vec<_> = args
+        .speeds
+        .iter()
+        .map(|&v| cleat::run_speed(&mut full, &prep, Surface::Flat, &shape, v / 3.6))
+        .collect::<Result<_>>()?;
+    pb.finish_and_clear();
+
+    let mut t = Table::new(&[
+        "N:M",
+        "stiffness",
+        "contact length",
+        "envelop max |d ratio|",
+        "cleat NRMSE Fz max",
+        "NRMSE Fx max",
+        "peak Hz max",
+        "peak force max",
+        "all within",
+    ]);
+    let mut js = Vec::new();
+    for (n, m) in sizes {
+        let tp = reduced_host::params_from_tire(&tire)?;
+        let model = reduced_host::build(&tp, 10_000.0, n, m)?;
+        let mut su = ReducedSetup {
+            r0: full.params.unloaded_radius,
+            max_deflection: full.params.tread_thickness + full.params.sidewall_height(),
+            tire: tire.clone(),
+            model,
+        };
+        let rs = red::at_preload(&mut su, 4450.0)?;
+        let stiff = rs.stiffness / fs.stiffness - 1.0;
+        let len = rs.contact_length / fs.contact_length - 1.0;
+        let env: Vec<f64> = PRELOADS
+            .iter()
+            .zip(&fenv)
+            .map(|(&p, f)| red::envelop_one(&mut su, p, 0.014, 0.5).map(|r| max_curve_diff(f, &r)))
+            .collect::<Result<_>>()?;
+        let cl: Vec<CleatAgreement> = args
+            .speeds
+            .iter()
+            .zip(&fcl)
+            .map(|(&v, f)| {
+                red::cleat_run(&mut su, 4450.0, &shape, v / 3.6).map(|r| cleat_agreement(f, &r))
+            })
+            .collect::<Result<_>>()?;
+        let env_max = env.iter().copied().fold(0.0, f64::max);
+        let nz = cl.iter().map(|c| c.nrmse_fz).fold(0.0, f64::max);
+        let nx = cl.iter().map(|c| c.nrmse_fx).fold(0.0, f64::max);
+        let ph = cl.iter().map(|c| c.peak_hz).fold(0.0, f64::max);
+        let pf = cl.iter().map(|c| c.peak_force).fold(0.0, f64::max);
+        let ok = stiff.abs() <= 0.03
+            && len.abs() <= 0.05
+            && env_max <= 0.05
+            && nz <= 0.10
+            && nx <= 0.10
+            && ph <= 3.0
+            && pf <= 0.10;
+        t.row(vec![
+            format!("{n}:{m}"),
+            format!("{:+.1} %", 100.0 * stiff),
+            format!("{:+.1} %", 100.0 * len),
+            format!("{env_max:.3}"),
+            format!("{:.1} %", 100.0 * nz),
+            format!("{:.1} %", 100.0 * nx),
+            format!("{ph:.1}"),
+            format!("{:.1} %", 100.0 * pf),
+            if ok { "yes" } else { "no" }.into(),
+        ]);
+        js.push(json!({
+            "n": n, "m": m,
+            "static": {"stiffness_rel": stiff, "contact_length_rel": len, "reduced_stiffness_n_m": rs.stiffness, "full_stiffness_n_m": fs.stiffness,
+                "reduced_contact_length_m": rs.contact_length, "full_contact_length_m": fs.contact_length},
+            "envelop_max_ratio_diff": PRELOADS.iter().zip(&env).map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
+            "cleat": cl.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force})).collect::<Vec<Value>>(),
+            "within_thresholds": ok,
+        }));
+    }
+    out.human(&t.render());
+    out.human("thresholds: stiffness 3 %, contact length 5 %, envelopment 0.05, NRMSE 10 %, peaks 3 Hz, peak forces 10 %");
+    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "sizes": js}));
+    Ok(())
+}
