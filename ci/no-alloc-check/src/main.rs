@@ -10,6 +10,34 @@ use core::panic::PanicInfo;
 use ringtire::identify::{Bending, FitOptions, MeasuredMode, ModeSet};
 use ringtire::{Formulation, Ring, dispersion, envelope, rigid_ring};
 
+#[cfg(feature = "exported")]
+mod exported;
+
+/// Steps the exported coefficients (a `static` written by `ringtire export --rust`).
+#[cfg(feature = "exported")]
+fn exercise_exported() -> f32 {
+    use ringtire::reduced::{FlatRoad, Input, Spin, State, step};
+    let mut s = State::rest();
+    let road = FlatRoad;
+    let mut acc = 0.0;
+    for i in 0..100 {
+        let input = Input {
+            spindle_position: [black_box(i as f32 * 1e-3), black_box(0.377_f32)],
+            spindle_velocity: [8.0, 0.0],
+            spin: Spin::Torque(0.0),
+            friction: 1.0,
+            road: &road,
+        };
+        acc += step(&exported::COEFFICIENTS, &mut s, &input).fz;
+    }
+    acc
+}
+
+#[cfg(not(feature = "exported"))]
+fn exercise_exported() -> f32 {
+    0.0
+}
+
 #[panic_handler]
 fn panic(_: &PanicInfo) -> ! {
     loop {}
@@ -60,5 +88,6 @@ fn exercise() -> f64 {
 #[unsafe(no_mangle)]
 pub extern "C" fn _start() -> ! {
     black_box(exercise());
+    black_box(exercise_exported());
     loop {}
 }
