@@ -10,8 +10,12 @@ use core::panic::PanicInfo;
 use ringtire::identify::{Bending, FitOptions, MeasuredMode, ModeSet};
 use ringtire::{Formulation, Ring, dispersion, envelope, rigid_ring};
 
+/// The file `ringtire export --rust src/exported.rs` writes (included, so that rustfmt does not
+/// need it to exist).
 #[cfg(feature = "exported")]
-mod exported;
+mod exported {
+    include!(concat!(env!("CARGO_MANIFEST_DIR"), "/src/exported.rs"));
+}
 
 /// Steps the exported coefficients (a `static` written by `ringtire export --rust`).
 #[cfg(feature = "exported")]
