@@ -430,3 +430,65 @@ fn rig_csv_has_the_documented_columns() {
     assert!(lines.count() > 1000);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn export_writes_a_blob_the_core_accepts_and_rust_source() {
+    let dir = std::env::temp_dir().join(format!("ringtire-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let (rs, bin) = (dir.join("c.rs"), dir.join("c.bin"));
+    let o = ringtire(&[
+        "export",
+        "--rust",
+        rs.to_str().expect("p"),
+        "--blob",
+        bin.to_str().expect("p"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let blob = std::fs::read(&bin).expect("blob");
+    let c = ringtire::reduced::Coefficients::<
+        f32,
+        { ringtire::reduced::DEFAULT_N },
+        { ringtire::reduced::DEFAULT_M },
+    >::from_blob(&blob);
+    assert!(c.is_ok(), "{c:?}");
+    let mut bad = blob.clone();
+    let last = bad.len() - 1;
+    bad[last] ^= 0x10;
+    assert!(
+        ringtire::reduced::Coefficients::<
+            f32,
+            { ringtire::reduced::DEFAULT_N },
+            { ringtire::reduced::DEFAULT_M },
+        >::from_blob(&bad)
+        .is_err()
+    );
+    let src = std::fs::read_to_string(&rs).expect("rust");
+    assert!(src.contains("pub static COEFFICIENTS") && src.contains("from_bits"));
+    fails_with(
+        &ringtire(&[
+            "export",
+            "--rate-hz",
+            "100",
+            "--blob",
+            bin.to_str().expect("p"),
+        ]),
+        &["--rate-hz"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn compare_reports_the_agreement_metrics() {
+    let o = ringtire(&["compare", "--sizes", "12:24", "--speeds", "30", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let s = &v["sizes"][0];
+    assert!(s["static"]["stiffness_rel"].is_number());
+    assert_eq!(
+        s["envelop_max_ratio_diff"].as_array().map(Vec::len),
+        Some(5)
+    );
+    let c = &s["cleat"][0];
+    assert!(c["nrmse_fz"].as_f64().is_some_and(|x| x < 0.10), "{c}");
+    assert!(c["nrmse_fx"].as_f64().is_some_and(|x| x < 0.10), "{c}");
+}

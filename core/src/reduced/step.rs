@@ -324,19 +324,16 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     };
     let r = c.r;
     let mu_s = input.friction;
+    let road_top = input.road.max_height();
     for j in 0..M {
         let (cs, sn) = (&c.cs[j], &c.sn[j]);
-        let (mut w, mut v, mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO, T::ZERO, T::ZERO);
+        // Position first: an element whose tread cannot reach the road's highest point is
+        // skipped before its slope and velocity are summed.
+        let (mut w, mut v) = (T::ZERO, T::ZERO);
         for k in 0..N {
             let (ak, bk) = (s.a[k], s.b[k]);
-            let cc = cs[k];
-            let ss = sn[k];
-            w += ak * cc + bk * ss;
-            let tb = bk * cc - ak * ss;
-            v += tb * c.inv_n[k];
-            wp += tb * c.nf[k];
-            wd += s.va[k] * cc + s.vb[k] * ss;
-            vd += (s.vb[k] * cc - s.va[k] * ss) * c.inv_n[k];
+            w += ak * cs[k] + bk * sn[k];
+            v += (bk * cs[k] - ak * sn[k]) * c.inv_n[k];
         }
         let er = c.er[j];
         let et = [er[1], -er[0]];
@@ -345,6 +342,17 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             pc[0] + rw * er[0] + v * et[0],
             pc[1] + rw * er[1] + v * et[1],
         ];
+        if p[1] - c.tread > road_top {
+            s.shear[j] = T::ZERO;
+            continue;
+        }
+        let (mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO);
+        for k in 0..N {
+            let (cc, ss) = (cs[k], sn[k]);
+            wp += (s.b[k] * cc - s.a[k] * ss) * c.nf[k];
+            wd += s.va[k] * cc + s.vb[k] * ss;
+            vd += (s.vb[k] * cc - s.va[k] * ss) * c.inv_n[k];
+        }
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = wp - v;
         let inv_len = T::ONE / (r * r + slope * slope).sqrt();

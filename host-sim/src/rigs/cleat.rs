@@ -210,8 +210,14 @@ impl CleatRun {
         };
         let fz_spectrum = signal::amplitude_spectrum(&fz, dt, Window::Rectangular, Some(1 << 16));
         let fx_spectrum = signal::amplitude_spectrum(&fx, dt, Window::Rectangular, Some(1 << 16));
-        let fz_peaks = signal::find_peaks(&fz_spectrum, 15.0, 150.0, 5, 0.3);
-        let fx_peaks = signal::find_peaks(&fx_spectrum, 15.0, 150.0, 5, 0.3);
+        let fz_peaks = prominent(
+            &fz_spectrum,
+            signal::find_peaks(&fz_spectrum, 15.0, 150.0, 8, 0.3),
+        );
+        let fx_peaks = prominent(
+            &fx_spectrum,
+            signal::find_peaks(&fx_spectrum, 15.0, 150.0, 8, 0.3),
+        );
         let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
         CleatAnalysis {
@@ -248,6 +254,34 @@ impl CleatRun {
             signal::orbit_rotation(&bx[start.min(bx.len())..], &bz[start.min(bz.len())..]);
         Ok((bx.into_iter().zip(bz).collect(), rot, ratio))
     }
+}
+
+/// Half-width of the neighbourhood a resonance peak must stand out of, Hz.
+const PROMINENCE_HZ: f64 = 6.0;
+/// How far above the lower of its two neighbourhood minima a resonance peak must rise.
+const PROMINENCE_RATIO: f64 = 1.5;
+
+/// Keeps the peaks that rise at least [`PROMINENCE_RATIO`] above the smallest amplitude within
+/// ±[`PROMINENCE_HZ`] on each side (the higher of the two minima): resonances, not the ripple of
+/// the broad low-frequency pulse of the passage. At most 5, largest first.
+fn prominent(sp: &signal::Spectrum, peaks: Vec<Peak>) -> Vec<Peak> {
+    let side_min = |lo: f64, hi: f64| {
+        sp.frequency_hz
+            .iter()
+            .zip(&sp.amplitude)
+            .filter(|(f, _)| **f >= lo && **f <= hi)
+            .map(|(_, a)| *a)
+            .fold(f64::INFINITY, f64::min)
+    };
+    peaks
+        .into_iter()
+        .filter(|p| {
+            let left = side_min(p.frequency_hz - PROMINENCE_HZ, p.frequency_hz);
+            let right = side_min(p.frequency_hz, p.frequency_hz + PROMINENCE_HZ);
+            p.amplitude >= PROMINENCE_RATIO * left.max(right)
+        })
+        .take(5)
+        .collect()
 }
 
 fn peaks_json(p: &[Peak]) -> Value {
