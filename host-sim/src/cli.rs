@@ -47,6 +47,40 @@ pub enum Command {
     Export(crate::commands::export::ExportArgs),
     /// Run the reduced and the full model on the same rigs and report their agreement.
     Compare(CompareArgs),
+    /// Worst-case step time of the reduced model on 2 cores, as a HIL rig runs it.
+    Wcet(WcetArgs),
+}
+
+/// `ringtire wcet`.
+#[derive(Debug, Args)]
+pub struct WcetArgs {
+    /// Tire file (default: the bundled P235/75R17), or bundled:NAME.
+    #[arg(long, value_name = "FILE")]
+    pub tire: Option<String>,
+    /// Tire instances, split over the 2 cores.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub tires: usize,
+    /// Step rate [Hz].
+    #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
+    pub rate_hz: f64,
+    /// Length of the run [s] (ignored with --steps).
+    #[arg(long, value_name = "S", default_value_t = 10.0)]
+    pub seconds: f64,
+    /// Steps per tire (periods), for long soaks.
+    #[arg(long, value_name = "N")]
+    pub steps: Option<u64>,
+    /// A memory-streaming background load on both cores.
+    #[arg(long)]
+    pub load: bool,
+    /// Evict the caches between periods (cold-cache bound; overruns are then not counted).
+    #[arg(long)]
+    pub cold: bool,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the step-time histogram to FILE (SVG).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `ringtire compare`.

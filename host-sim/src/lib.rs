@@ -15,3 +15,4 @@ pub mod rigs;
 pub mod signal;
 pub mod tire_file;
 pub mod units;
+pub mod wcet;

@@ -492,3 +492,23 @@ fn compare_reports_the_agreement_metrics() {
     assert!(c["nrmse_fz"].as_f64().is_some_and(|x| x < 0.10), "{c}");
     assert!(c["nrmse_fx"].as_f64().is_some_and(|x| x < 0.10), "{c}");
 }
+
+#[test]
+fn wcet_prints_the_summary_and_never_crashes_on_privileges() {
+    let o = ringtire(&["wcet", "--seconds", "0.3", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let cores = v["cores"].as_array().expect("cores");
+    assert_eq!(cores.len(), 2);
+    for c in cores {
+        for k in ["min", "median", "p99", "p99_9", "p99_99", "max"] {
+            assert!(
+                c["step_us"][k].as_f64().is_some_and(|x| x > 0.0),
+                "{k}: {c}"
+            );
+        }
+        assert!(c["overruns"].is_u64() && c["sched_fifo"].is_boolean() && c["pinned"].is_boolean());
+    }
+    assert!(v["mlockall"].is_boolean());
+    fails_with(&ringtire(&["wcet", "--rate-hz", "100"]), &["--rate-hz"]);
+}

@@ -29,5 +29,6 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Cleat(a) => crate::rigs::cleat::run(a),
         Command::Export(a) => export::run(a),
         Command::Compare(a) => crate::rigs::compare::run(a),
+        Command::Wcet(a) => crate::wcet::run(a),
     }
 }
