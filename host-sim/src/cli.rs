@@ -78,7 +78,7 @@ pub struct WcetArgs {
     /// Print one JSON document on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write the step-time histogram to FILE (SVG).
+    /// Write the step-time percentile plot (from the HDR histograms) to FILE (SVG).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
 }

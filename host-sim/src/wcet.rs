@@ -447,24 +447,21 @@ pub fn run(args: &crate::cli::WcetArgs) -> Result<()> {
         "mlockall": locked, "cores": results.iter().map(core_json).collect::<Vec<_>>(),
     }));
     if let Some(path) = &args.plot {
+        // HDR percentile plot: x in "nines" (1 = p90, 2 = p99, ...), y in log10(us).
         let series = results
             .iter()
             .map(|r| {
-                let pts = r
-                    .steps
-                    .iter_log(100, 1.1)
-                    .filter(|v| v.count_since_last_iteration() > 0)
-                    .map(|v| {
-                        (
-                            us(v.value_iterated_to()),
-                            v.count_since_last_iteration() as f64,
-                        )
+                let pts = (0..=70)
+                    .map(|k| {
+                        let nines = f64::from(k) / 10.0;
+                        let q = 1.0 - 10f64.powf(-nines);
+                        (nines, us(r.steps.value_at_quantile(q)).max(1e-3).log10())
                     })
                     .collect();
                 Series::new(
                     format!("core {} ({} tires)", r.core, r.tires),
                     pts,
-                    Style::LineMarkers,
+                    Style::Line,
                 )
             })
             .collect();
@@ -472,11 +469,11 @@ pub fn run(args: &crate::cli::WcetArgs) -> Result<()> {
             path,
             &Chart {
                 title: format!(
-                    "Step-time histogram, reduced model, {} tires at {} Hz on 2 cores",
+                    "Step-time percentiles (HDR), reduced model, {} tires at {} Hz on 2 cores",
                     args.tires, args.rate_hz
                 ),
-                x_label: "step time (us)".into(),
-                y_label: "steps per bin (-)".into(),
+                x_label: "percentile, in nines (1: p90, 2: p99, 3: p99.9, 4: p99.99)".into(),
+                y_label: "step time, log10(us)".into(),
                 series,
             },
         )?;
