@@ -89,6 +89,21 @@ fn draw_err(e: impl std::fmt::Display) -> Error {
     Error::Model(format!("plot: {e}"))
 }
 
+/// The legend every figure carries: upper left, on a light background.
+fn draw_legend<'a, DB, CT>(c: &mut ChartContext<'a, DB, CT>) -> Result<()>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(draw_err)
+}
+
 fn check_svg(path: &Path) -> Result<()> {
     match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("svg") => Ok(()),
@@ -197,13 +212,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
                 }
             }
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(draw_err)?;
+        draw_legend(&mut c)?;
         root.present().map_err(draw_err)?;
     }
     write_atomic(path, &svg)
@@ -287,13 +296,7 @@ pub fn bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
             .label(name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], col.filled()));
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(draw_err)?;
+        draw_legend(&mut c)?;
         root.present().map_err(draw_err)?;
     }
     write_atomic(path, &svg)

@@ -163,8 +163,6 @@ const LOADED_FRACTION: f64 = 0.6;
 
 /// Highest wave number summed in the residual flexibility.
 const RESIDUAL_MODES: usize = 4096;
-/// Weight of the residual flexibility (1: the full point-load compliance of the truncated modes).
-const RESIDUAL_WEIGHT: f64 = 1.0;
 
 /// Spins checked for stability: 0 to the maximum in this many steps.
 const SPIN_CHECKS: usize = 24;
@@ -367,7 +365,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             c_res += 2.0 * n2 / (mb * (n2 + 1.0) * wn2);
         }
         let kn_tread = p.tread_radial_stiffness * area;
-        let kn = kn_tread / (1.0 + kn_tread * c_res * RESIDUAL_WEIGHT);
+        let kn = kn_tread / (1.0 + kn_tread * c_res);
         let ks = p.tread_shear_stiffness * area;
         let coeffs = Self {
             dt: T::from_f64(dt),

@@ -270,7 +270,6 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     let mut flags = 0u8;
     let dt = c.dt;
-    let half = T::from_f64(0.5);
     let pc = input.spindle_position;
     let vc = input.spindle_velocity;
     let accel = if s.primed {
@@ -473,7 +472,6 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         flags |= Flags::NO_ROLLING_RADIUS;
         T::ZERO
     };
-    let _ = half;
     Output {
         fx,
         fz,
