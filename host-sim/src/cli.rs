@@ -49,6 +49,8 @@ pub enum Command {
     Compare(CompareArgs),
     /// Worst-case step time of the reduced model on 2 cores, as a HIL rig runs it.
     Wcet(WcetArgs),
+    /// The firmware's QEMU replay: export the cleat scenario's input frames, check its outputs.
+    Replay(crate::commands::replay::ReplayArgs),
 }
 
 /// `ringtire wcet`.

@@ -157,7 +157,7 @@ fn rust_source<T: Float + BlobScalar>(
 
 /// Writes `bytes` to a temporary file next to `path`, then renames it: the file is written
 /// whole or not at all.
-fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+pub(crate) fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let file_name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

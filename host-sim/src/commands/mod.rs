@@ -5,6 +5,7 @@ pub mod envelope;
 pub mod export;
 pub mod fit;
 pub mod modes;
+pub mod replay;
 pub mod rigid_ring;
 pub mod tables;
 
@@ -30,5 +31,6 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Export(a) => export::run(a),
         Command::Compare(a) => crate::rigs::compare::run(a),
         Command::Wcet(a) => crate::wcet::run(a),
+        Command::Replay(a) => replay::run(a),
     }
 }
