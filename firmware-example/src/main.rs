@@ -17,6 +17,7 @@ mod app {
     pub mod board;
     pub mod logger;
     pub mod semihosting;
+    pub mod stack;
 }
 
 /// The coefficients `ringtire export --rust src/exported.rs` writes (generated, not in git).
@@ -44,7 +45,14 @@ fn SysTick() {
 
 #[entry]
 fn main() -> ! {
+    app::stack::paint();
     let ok = run();
+    let (used, size) = app::stack::high_water();
+    defmt::info!(
+        "stack: {=usize} bytes used at most, of {=usize}",
+        used,
+        size
+    );
     debug::exit(if ok { EXIT_SUCCESS } else { EXIT_FAILURE });
     loop {
         cortex_m::asm::wfi();

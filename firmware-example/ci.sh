@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# The firmware example's checks, called by .ci/run (and runnable alone from anywhere):
+# installs what is missing (QEMU, defmt-print, llvm-tools, the thumbv7em target), then
+#   1. fmt and clippy of the firmware workspace (thumbv7em, and the host tests);
+#   2. the HAL-agnostic node's tests on the host (embedded-hal-mock);
+#   3. the coefficients exported at build time (`ringtire export --rust`);
+#   4. the panic-free link check: links with an undefined panic handler, and fails to link
+#      when a panic is made reachable on purpose;
+#   5. the QEMU replay (mps2-an386, Cortex-M4F) of the 30 km/h cleat scenario, twice, with the
+#      instruction-count plugin: the defmt log must decode, the firmware must exit with
+#      success, the per-step counts must be identical run to run, and `ringtire replay check`
+#      must find the output bits identical to the host's f32 run at every step;
+#   6. flash and RAM sizes, and the coefficient table's share.
+# Results land in target/firmware/ (summary.txt, counts.txt, defmt.log, sizes.txt).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+fw="$root/firmware-example"
+out="$root/target/firmware"
+mkdir -p "$out"
+cd "$root"
+export CARGO_TERM_COLOR=never
+
+step() { printf '\n== firmware: %s\n' "$*"; }
+as_root() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
+
+step "tools (QEMU, defmt-print, llvm-tools, thumbv7em target, gcc)"
+if ! command -v qemu-system-arm >/dev/null; then
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq qemu-system-arm
+fi
+if ! command -v gcc >/dev/null; then
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gcc libc6-dev
+fi
+command -v defmt-print >/dev/null || cargo install defmt-print --locked
+rustup component add llvm-tools
+rustup target add thumbv7em-none-eabihf
+llvm="$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin"
+qemu-system-arm --version | head -1
+
+step "coefficients exported at build time: ringtire export --rust firmware-example/src/exported.rs"
+cargo run -q --release -p ringtire-host-sim -- export --rate-hz 10000 --rust "$fw/src/exported.rs" --blob "$out/coefficients.bin"
+
+step "fmt and clippy (thumbv7em-none-eabihf; host tests)"
+(cd "$fw" && cargo fmt -- --check)
+(cd "$fw" && cargo clippy --release --lib --bins -- -D warnings)
+(cd "$fw" && cargo clippy --lib --tests --target x86_64-unknown-linux-gnu -- -D warnings)
+
+step "node tests on the host (embedded-hal-mock)"
+(cd "$fw" && cargo test --lib --target x86_64-unknown-linux-gnu)
+
+step "panic-free link check"
+(cd "$fw" && cargo build --release --features panic-free)
+echo "panic-free build links: no panic is reachable in the application"
+if (cd "$fw" && cargo build --release --features panic-free,panic-on-purpose) >"$out/panic-on-purpose.log" 2>&1; then
+  echo "error: the build with a deliberately reachable panic linked: the check proves nothing" >&2
+  exit 1
+fi
+grep -q "undefined symbol: ringtire_panic_is_reachable" "$out/panic-on-purpose.log" || {
+  echo "error: the panic-on-purpose build failed, but not on the undefined panic symbol:" >&2
+  cat "$out/panic-on-purpose.log" >&2
+  exit 1
+}
+echo "with a panic added on purpose the link fails as it must:"
+grep "undefined symbol: ringtire_panic_is_reachable" "$out/panic-on-purpose.log" | head -1
+
+step "firmware build (release, thumbv7em-none-eabihf)"
+(cd "$fw" && cargo build --release)
+elf="$fw/target/thumbv7em-none-eabihf/release/tire-node"
+
+step "replay inputs: ringtire replay export (30 km/h cleat)"
+run_dir="$out/replay"
+mkdir -p "$run_dir"
+cargo run -q --release -p ringtire-host-sim -- replay export --out "$run_dir/replay-inputs.bin"
+
+step "instruction-count plugin"
+gcc -O2 -Wall -Wextra -Werror -shared -fPIC -o "$out/libstep_count.so" "$fw/qemu-plugin/step_count.c"
+sym() { "$llvm/llvm-nm" -S "$elf" | awk -v s="$1" '$4 == s { print $1 " " $2 }'; }
+read -r begin _ <<<"$(sym ringtire_step_begin)"
+read -r end _ <<<"$(sym ringtire_step_end)"
+read -r systick systick_len <<<"$(sym SysTick)"
+[ -n "$begin" ] && [ -n "$end" ] && [ -n "$systick" ] || { echo "error: marker or SysTick symbol missing" >&2; exit 1; }
+
+step "QEMU replay (mps2-an386, Cortex-M4F), twice"
+for run in 1 2; do
+  (cd "$run_dir" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+    -semihosting-config enable=on,target=native -kernel "$elf" \
+    -plugin "$out/libstep_count.so,begin=0x$begin,end=0x$end,exclude=0x$systick+0x$systick_len,out=$out/counts$run.txt" \
+    >"$out/defmt$run.raw" 2>"$out/qemu$run.log") || {
+    echo "error: the firmware did not exit with success (run $run); its log:" >&2
+    defmt-print -e "$elf" <"$out/defmt$run.raw" >&2 || true
+    cat "$out/qemu$run.log" >&2
+    exit 1
+  }
+done
+echo "the firmware exited with success"
+defmt-print -e "$elf" <"$out/defmt1.raw" >"$out/defmt.log"
+cat "$out/defmt.log"
+grep -q "replay done: " "$out/defmt.log" || { echo "error: no 'replay done' in the decoded defmt log" >&2; exit 1; }
+cmp "$out/counts1.txt" "$out/counts2.txt" || { echo "error: the per-step instruction counts differ between runs" >&2; exit 1; }
+cp "$out/counts1.txt" "$out/counts.txt"
+plugin_summary=$(grep "^step_count:" "$out/qemu1.log")
+echo "$plugin_summary"
+echo "per-step instruction counts identical in both runs"
+
+step "bit identity: ringtire replay check"
+cargo run -q --release -p ringtire-host-sim -- replay check --inputs "$run_dir/replay-inputs.bin" \
+  --trace "$run_dir/replay-trace.bin" --outputs "$run_dir/replay-outputs.bin" 2>&1 | tee "$out/check.txt"
+
+step "sizes (llvm-size; the coefficient table's share)"
+"$llvm/llvm-size" -A "$elf" | awk 'NR <= 2 || $1 ~ /^\.(vector_table|text|rodata|data|bss|uninit|defmt)$/' | tee "$out/sizes.txt"
+coeff_hex=$("$llvm/llvm-nm" -S "$elf" | awk '$4 ~ /exported12COEFFICIENTS/ { print $2 }')
+[ -n "$coeff_hex" ] || { echo "error: no COEFFICIENTS symbol in the firmware" >&2; exit 1; }
+coeff=$((16#$coeff_hex))
+read -r text data bss <<<"$("$llvm/llvm-size" -B "$elf" | awk 'NR == 2 { print $1, $2, $3 }')"
+flash=$((text + data))
+ram=$((data + bss))
+printf 'flash (text + data) %d bytes, static RAM (data + bss) %d bytes; coefficient table %d bytes = %s %% of flash\n' \
+  "$flash" "$ram" "$coeff" "$(awk -v c="$coeff" -v f="$flash" 'BEGIN { printf "%.1f", 100 * c / f }')" | tee -a "$out/sizes.txt"
+grep -o "stack: .*" "$out/defmt.log" | tee -a "$out/sizes.txt"
+
+{
+  echo "firmware summary ($(date -u +%Y-%m-%dT%H:%MZ), $(qemu-system-arm --version | head -1))"
+  echo "$plugin_summary"
+  head -3 "$out/check.txt"
+  tail -2 "$out/sizes.txt"
+} >"$out/summary.txt"
+step "summary (target/firmware/summary.txt)"
+cat "$out/summary.txt"
