@@ -12,7 +12,9 @@
  * ignored), out=FILE (one count per line, in step order), and up to 8 exclude=ADDR+LEN: code
  * ranges whose instructions are not counted. Exclude the period timer's interrupt handler
  * (SysTick): under QEMU its ticks land at host-timing-dependent points, and counting them would
- * make the per-step counts vary from run to run. A summary goes to stderr.
+ * make the per-step counts vary from run to run. A summary goes to stderr. Optionally
+ * profile=FILE writes "ADDRESS COUNT" lines: how often each instruction ran inside the steps
+ * (slower: one callback per instruction); map the addresses to functions with llvm-nm.
  *
  * Build: gcc -O2 -shared -fPIC -o libstep_count.so step_count.c
  * Run:   qemu-system-arm ... -plugin ./libstep_count.so,begin=0x...,end=0x...,out=counts.txt
@@ -69,6 +71,13 @@ static uint64_t *counts;
 static size_t n_counts, cap_counts;
 static unsigned long long unmatched_ends, nested_begins;
 static const char *out_path;
+static const char *profile_path;
+struct site {
+    uint64_t pc;
+    uint64_t count;
+    struct site *next;
+};
+static struct site *sites;
 static uint64_t excl_lo[8], excl_hi[8];
 static int n_excl;
 
@@ -115,6 +124,28 @@ static void on_end(unsigned int vcpu, void *udata)
     counts[n_counts++] = executed - at_begin;
 }
 
+static void on_insn(unsigned int vcpu, void *udata)
+{
+    (void)vcpu;
+    if (in_step) {
+        ((struct site *)udata)->count++;
+    }
+}
+
+/* One site per translated instruction (a retranslation adds another; the dump sums them). */
+static struct site *new_site(uint64_t pc)
+{
+    struct site *s = calloc(1, sizeof *s);
+    if (!s) {
+        fprintf(stderr, "step_count: out of memory\n");
+        exit(2);
+    }
+    s->pc = pc;
+    s->next = sites;
+    sites = s;
+    return s;
+}
+
 static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
 {
     (void)id;
@@ -132,6 +163,10 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         if (!excluded(pc)) {
             qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
                                                        &executed, 1);
+            if (profile_path) {
+                qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn, QEMU_PLUGIN_CB_NO_REGS,
+                                                       new_site(pc));
+            }
         }
     }
 }
@@ -153,6 +188,19 @@ static void at_exit(qemu_plugin_id_t id, void *udata)
         } else {
             for (size_t i = 0; i < n_counts; i++) {
                 fprintf(f, "%" PRIu64 "\n", counts[i]);
+            }
+            fclose(f);
+        }
+    }
+    if (profile_path) {
+        FILE *f = fopen(profile_path, "w");
+        if (!f) {
+            fprintf(stderr, "step_count: cannot write %s\n", profile_path);
+        } else {
+            for (struct site *p = sites; p; p = p->next) {
+                if (p->count) {
+                    fprintf(f, "%" PRIx64 " %" PRIu64 "\n", p->pc, p->count);
+                }
             }
             fclose(f);
         }
@@ -211,6 +259,8 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
             excl_lo[n_excl] = lo;
             excl_hi[n_excl] = lo + strtoull(rest + 1, NULL, 0);
             n_excl++;
+        } else if (strncmp(a, "profile=", 8) == 0) {
+            profile_path = a + 8;
         } else if (strncmp(a, "out=", 4) == 0) {
             out_path = a + 4;
         } else {
