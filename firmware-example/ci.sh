@@ -10,7 +10,9 @@
 #      instruction-count plugin: the defmt log must decode, the firmware must exit with
 #      success, the per-step counts must be identical run to run, and `ringtire replay check`
 #      must find the output bits identical to the host's f32 run at every step;
-#   6. flash and RAM sizes, and the coefficient table's share.
+#   6. the replay again with a bad-CRC frame and a sequence gap inserted: both counted and
+#      ignored, the node runs on, the remaining steps still bit-identical;
+#   7. flash and RAM sizes, and the coefficient table's share.
 # Results land in target/firmware/ (summary.txt, counts.txt, defmt.log, sizes.txt).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -105,6 +107,25 @@ echo "per-step instruction counts identical in both runs"
 step "bit identity: ringtire replay check"
 cargo run -q --release -p ringtire-host-sim -- replay check --inputs "$run_dir/replay-inputs.bin" \
   --trace "$run_dir/replay-trace.bin" --outputs "$run_dir/replay-outputs.bin" 2>&1 | tee "$out/check.txt"
+
+step "transmission faults: a bad CRC and a sequence gap are counted and ignored, the node goes on"
+fault_dir="$out/replay-faults"
+mkdir -p "$fault_dir"
+cargo run -q --release -p ringtire-host-sim -- replay export --faults --out "$fault_dir/replay-inputs.bin"
+(cd "$fault_dir" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+  -semihosting-config enable=on,target=native -kernel "$elf" >"$out/defmt-faults.raw") || {
+  echo "error: the firmware did not exit with success on the faulty inputs" >&2
+  defmt-print -e "$elf" <"$out/defmt-faults.raw" >&2 || true
+  exit 1
+}
+defmt-print -e "$elf" <"$out/defmt-faults.raw" >"$out/defmt-faults.log"
+grep -E "bad frame ignored|sequence gap|replay done" "$out/defmt-faults.log"
+grep -q "bad CRC 1, bad frames 0, sequence gaps 1" "$out/defmt-faults.log" || {
+  echo "error: the node did not count one bad CRC and one gap" >&2
+  exit 1
+}
+cargo run -q --release -p ringtire-host-sim -- replay check --inputs "$fault_dir/replay-inputs.bin" \
+  --trace "$fault_dir/replay-trace.bin" --outputs "$fault_dir/replay-outputs.bin" 2>&1 | tee "$out/check-faults.txt"
 
 step "sizes (llvm-size; the coefficient table's share)"
 "$llvm/llvm-size" -A "$elf" | awk 'NR <= 2 || $1 ~ /^\.(vector_table|text|rodata|data|bss|uninit|defmt)$/' | tee "$out/sizes.txt"

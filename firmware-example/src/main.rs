@@ -6,7 +6,8 @@
 //! [`app::board::ReplaySpi`], an `embedded_hal::spi::SpiDevice`), steps the model and writes
 //! the output frame to `replay-outputs.bin`; this binary adds the raw f32 bits of each output
 //! to `replay-trace.bin`. Once a second of ticks it logs the step statistics; at the end a
-//! summary, and it exits through semihosting: success if every recorded frame was stepped.
+//! summary, and it exits through semihosting: success if every recorded frame was stepped or,
+//! bad, counted and ignored.
 //!
 //! With `--features panic-free` the panic handler calls a symbol that nothing defines: the
 //! firmware links only if no panic is reachable (see the README's "panic-free link check").
@@ -153,10 +154,16 @@ fn run() -> bool {
     let n = node.counters();
     let (spi, _, _) = node.release();
     let closed = spi.inputs.close() & spi.outputs.close() & trace.close();
-    let complete = ok && closed && n.steps == header.steps;
+    // Every recorded frame was either stepped or counted and ignored.
+    let handled = n
+        .steps
+        .saturating_add(n.bad_crc)
+        .saturating_add(n.bad_frame)
+        .saturating_add(n.seq_gaps);
+    let complete = ok && closed && handled == header.steps;
     if complete {
         defmt::info!(
-            "replay done: {=u32} of {=u32} frames stepped; bad CRC {=u32}, bad frames {=u32}, sequence gaps {=u32}",
+            "replay done: {=u32} of {=u32} frames stepped, the others counted and ignored: bad CRC {=u32}, bad frames {=u32}, sequence gaps {=u32}",
             n.steps,
             header.steps,
             n.bad_crc,

@@ -48,7 +48,17 @@ pub struct ReplayExportArgs {
     /// Number of steps (input frames), at 10 kHz.
     #[arg(long, value_name = "N", default_value_t = 9_000)]
     pub steps: u32,
+    /// Insert two transmission faults, which the node must count and ignore: frame
+    /// [`FAULT_CRC_AT`] arrives with one bit flipped (bad CRC), and the sequence numbers skip one
+    /// from frame [`FAULT_GAP_AT`] on (a sequence gap).
+    #[arg(long)]
+    pub faults: bool,
 }
+
+/// With `--faults`: the frame sent with a flipped bit.
+pub const FAULT_CRC_AT: u32 = 1000;
+/// With `--faults`: the first frame after the skipped sequence number.
+pub const FAULT_GAP_AT: u32 = 2000;
 
 /// `ringtire replay check`.
 #[derive(Debug, clap::Args)]
@@ -98,11 +108,12 @@ fn cleat_road() -> (f32, f32, Vec<f32>) {
     (3.0 - 0.01, 0.000_25, heights)
 }
 
-/// The bytes of the inputs file of the cleat scenario.
+/// The bytes of the inputs file of the cleat scenario, with the transmission faults of
+/// `--faults` if `faults`.
 ///
 /// # Errors
 /// A speed outside 1..=200 km/h, or no steps.
-pub fn scenario(speed_kmh: f64, steps: u32) -> Result<Vec<u8>> {
+pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
     if !(speed_kmh.is_finite() && (1.0..=200.0).contains(&speed_kmh)) {
         return Err(Error::option(
             "--speed-kmh",
@@ -132,20 +143,30 @@ pub fn scenario(speed_kmh: f64, steps: u32) -> Result<Vec<u8>> {
         } else {
             Spin::Torque(0.0)
         };
-        let f = InputFrame::from_f32(i + 1, [x, z], [v, 0.0], spin, 1.0)
+        let seq = i + 1 + u32::from(faults && i >= FAULT_GAP_AT);
+        let f = InputFrame::from_f32(seq, [x, z], [v, 0.0], spin, 1.0)
             .map_err(|e| Error::Model(format!("step {i}: cannot encode the input frame: {e}")))?;
-        out.extend_from_slice(&f.encode());
+        let mut bytes = f.encode();
+        if faults && i == FAULT_CRC_AT {
+            bytes[20] ^= 0x04;
+        }
+        out.extend_from_slice(&bytes);
     }
     Ok(out)
 }
 
 fn export(a: &ReplayExportArgs) -> Result<()> {
-    let bytes = scenario(a.speed_kmh, a.steps)?;
+    let bytes = scenario(a.speed_kmh, a.steps, a.faults)?;
     crate::commands::export::write_bytes_atomic(&a.out, &bytes)?;
     Out { json: false }.human(&format!(
-        "replay inputs: cleat scenario at {} km/h, {} steps ({} bytes) -> {}",
+        "replay inputs: cleat scenario at {} km/h, {} steps{} ({} bytes) -> {}",
         a.speed_kmh,
         a.steps,
+        if a.faults {
+            format!(", with a bad CRC at frame {FAULT_CRC_AT} and a sequence gap at frame {FAULT_GAP_AT}")
+        } else {
+            String::new()
+        },
         bytes.len(),
         a.out.display()
     ));
@@ -221,6 +242,10 @@ pub struct CheckReport {
     pub peak_fz: f32,
     /// Steps with NaN outputs (compared as the canonical NaN).
     pub nan_steps: usize,
+    /// Input frames that fail to decode (bad CRC or malformed), which the node must ignore.
+    pub rejected_frames: usize,
+    /// Input frames out of sequence, which the node must ignore.
+    pub rejected_gaps: usize,
 }
 
 impl CheckReport {
@@ -255,11 +280,34 @@ pub fn check(
             th.n, th.m, th.coefficients_crc
         )));
     }
+    // The node's rule (firmware-example/src/node.rs, written again here from its docs): a frame
+    // that does not decode is ignored and counts as the expected number; a frame out of
+    // sequence is ignored and restarts the sequence.
+    let mut accepted = Vec::with_capacity(inputs.frames.len());
+    let mut expected: Option<u32> = None;
+    let mut r = CheckReport::default();
+    for frame in &inputs.frames {
+        match InputFrame::decode(frame) {
+            Err(_) => {
+                r.rejected_frames += 1;
+                expected = expected.map(|e| e.wrapping_add(1));
+            }
+            Ok(f) => {
+                let gap = expected.is_some_and(|e| e != f.seq);
+                expected = Some(f.seq.wrapping_add(1));
+                if gap {
+                    r.rejected_gaps += 1;
+                } else {
+                    accepted.push(f);
+                }
+            }
+        }
+    }
     let records = &trace[TraceHeader::LEN..];
-    let n = inputs.frames.len();
+    let n = accepted.len();
     if records.len() != n * TraceRecord::LEN || outputs.len() != n * OutputFrame::LEN {
         return Err(Error::Model(format!(
-            "the firmware wrote {} trace records and {} output frames (of {} and {} bytes) for {n} input frames",
+            "the firmware wrote {} trace records and {} output frames (of {} and {} bytes) for {n} accepted input frames",
             records.len() as f64 / TraceRecord::LEN as f64,
             outputs.len() as f64 / OutputFrame::LEN as f64,
             TraceRecord::LEN,
@@ -269,19 +317,13 @@ pub fn check(
     let road = SampledRoad::new(inputs.header.road_x0, inputs.header.road_dx, &inputs.road)
         .ok_or_else(|| Error::Model("inputs: the road is not valid".into()))?;
     let mut s = State::<f32, DEFAULT_N, DEFAULT_M>::rest();
-    let mut r = CheckReport {
-        steps: n,
-        ..CheckReport::default()
-    };
-    for (i, ((frame, rec), out)) in inputs
-        .frames
+    r.steps = n;
+    for (i, ((f, rec), out)) in accepted
         .iter()
         .zip(records.chunks_exact(TraceRecord::LEN))
         .zip(outputs.chunks_exact(OutputFrame::LEN))
         .enumerate()
     {
-        let f = InputFrame::decode(frame)
-            .map_err(|e| Error::Model(format!("inputs: frame {i}: {e}")))?;
         let o: Output<f32> = step(coeffs, &mut s, &f.model_input(&road));
         r.peak_fz = r.peak_fz.max(o.fz);
         let host = TraceRecord::new(f.seq, &o);
@@ -336,14 +378,17 @@ fn check_command(a: &ReplayCheckArgs) -> Result<()> {
         "replay check: {} steps, firmware against host f32 (N = {DEFAULT_N}, M = {DEFAULT_M}, coefficients CRC-32 {:#010x})\n\
          output bits (fx fz my contact_length rolling_radius spin, flags): {} mismatches\n\
          output frame bytes: {} mismatches; sequence numbers: {} mismatches\n\
-         steps with NaN outputs (compared canonically): {}; host peak Fz {:.1} N",
+         steps with NaN outputs (compared canonically): {}; host peak Fz {:.1} N\n\
+         input frames ignored, as the node must: {} that do not decode, {} out of sequence",
         r.steps,
         coeffs.payload_crc(),
         r.bit_mismatches,
         r.frame_mismatches,
         r.seq_mismatches,
         r.nan_steps,
-        r.peak_fz
+        r.peak_fz,
+        r.rejected_frames,
+        r.rejected_gaps
     );
     for f in &r.first {
         text.push_str(&format!("\n  {f}"));
@@ -355,6 +400,8 @@ fn check_command(a: &ReplayCheckArgs) -> Result<()> {
         "frame_mismatches": r.frame_mismatches,
         "seq_mismatches": r.seq_mismatches,
         "nan_steps": r.nan_steps,
+        "rejected_frames": r.rejected_frames,
+        "rejected_gaps": r.rejected_gaps,
         "peak_fz_n": r.peak_fz,
         "coefficients_crc32": format!("{:#010x}", coeffs.payload_crc()),
         "identical": r.ok(),
@@ -422,7 +469,7 @@ mod tests {
     fn identical_runs_agree_and_one_flipped_bit_is_found() {
         let c = coeffs();
         let steps = 400;
-        let inputs = parse_inputs("inputs", &scenario(30.0, steps).unwrap()).unwrap();
+        let inputs = parse_inputs("inputs", &scenario(30.0, steps, false).unwrap()).unwrap();
         assert_eq!(inputs.frames.len(), steps as usize);
         let (trace, outs) = firmware_like(&c, steps);
         let r = check(&c, &inputs, &trace, &outs).unwrap();
@@ -448,14 +495,37 @@ mod tests {
     }
 
     #[test]
+    fn the_faults_are_where_they_are_said_to_be() {
+        let inputs = parse_inputs("inputs", &scenario(30.0, 2100, true).unwrap()).unwrap();
+        let decoded: Vec<_> = inputs.frames.iter().map(InputFrame::decode).collect();
+        let bad: Vec<usize> = (0..decoded.len())
+            .filter(|&i| decoded[i].is_err())
+            .collect();
+        assert_eq!(bad, [FAULT_CRC_AT as usize]);
+        let at = FAULT_GAP_AT as usize;
+        assert_eq!(decoded[at - 1].unwrap().seq, FAULT_GAP_AT);
+        assert_eq!(decoded[at].unwrap().seq, FAULT_GAP_AT + 2);
+        // An empty firmware run of these inputs: the check expects 2098 accepted frames.
+        let c = coeffs();
+        let trace = TraceHeader {
+            n: DEFAULT_N as u16,
+            m: DEFAULT_M as u16,
+            coefficients_crc: c.payload_crc(),
+        }
+        .encode();
+        let e = check(&c, &inputs, &trace, &[]).unwrap_err().to_string();
+        assert!(e.contains("for 2098 accepted input frames"), "{e}");
+    }
+
+    #[test]
     fn damaged_inputs_files_are_refused() {
-        let b = scenario(30.0, 10).unwrap();
+        let b = scenario(30.0, 10, false).unwrap();
         assert!(parse_inputs("f", &b[..b.len() - 1]).is_err());
         let mut bad = b.clone();
         bad[InputsHeader::LEN + 5] ^= 1;
         assert!(parse_inputs("f", &bad).is_err());
         assert!(parse_inputs("f", &b[..10]).is_err());
-        assert!(scenario(0.0, 10).is_err());
-        assert!(scenario(30.0, 0).is_err());
+        assert!(scenario(0.0, 10, false).is_err());
+        assert!(scenario(30.0, 0, false).is_err());
     }
 }
