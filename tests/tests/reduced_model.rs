@@ -72,6 +72,55 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
         Coefficients::<f64, N, M>::new(&bad, 10_000.0),
         Err(CoefficientError::Param(_))
     ));
+    // Four elements over the ±0.5 rad window are 0.33 rad apart: too coarse for the moving grid.
+    match Coefficients::<f64, N, 4>::new(&p, 10_000.0) {
+        Err(CoefficientError::ElementSpacing(d)) => assert!((d - 1.0 / 3.0).abs() < 1e-12, "{d}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The contact elements move with the belt and are relabelled every element pitch; steady
+/// rolling on a flat road must stay steady (no force ripple at the pitch frequency, about
+/// 1 kHz at 30 km/h). The bound, 0.1 % of the load, is a tenth of what the paper's figures
+/// resolve.
+#[test]
+fn steady_rolling_on_a_flat_road_is_steady() {
+    let (p, r0) = params();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let mut settling = p;
+    settling.damping_ratios = [0.5; 3];
+    let cs = Coefficients::<f64, N, M>::new(&settling, 10_000.0).unwrap();
+    let mut s = State::<f64, N, M>::rest();
+    let (v, z) = (30.0 / 3.6, r0 - 0.0145);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut relabelled = 0;
+    let mut last = 0.0;
+    for i in 0..20_000 {
+        let input = Input {
+            spindle_position: [v * f64::from(i) * 1e-4, z],
+            spindle_velocity: [v, 0.0],
+            spin: if i == 0 {
+                Spin::Speed(v / p.belt_radius)
+            } else {
+                Spin::Torque(0.0)
+            },
+            friction: 1.0,
+            road: &FlatRoad,
+        };
+        let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
+        assert!((0.0..1.0).contains(&s.grid_offset));
+        if s.grid_offset < last {
+            relabelled += 1;
+        }
+        last = s.grid_offset;
+        if i >= 15_000 {
+            lo = lo.min(o.fz);
+            hi = hi.max(o.fz);
+        }
+    }
+    // 2 s at 8.33 m/s over a pitch of about 8 mm: some 2,000 relabellings.
+    assert!(relabelled > 1_500, "{relabelled}");
+    assert!((hi - lo) / lo < 1e-3, "Fz {lo}..{hi}");
 }
 
 fn settle<T: ringtire::float::Float>(

@@ -31,14 +31,14 @@ use crate::float::Float;
 /// The blob's first four bytes.
 pub const MAGIC: [u8; 4] = *b"RTCF";
 /// The format version written and accepted.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 /// Length of the header, bytes.
 pub const HEADER_LEN: usize = 32;
 
 /// Number of payload values of `Coefficients<_, N, M>`.
 const fn value_count(n: usize, m: usize) -> usize {
-    // 8 scalars, 7 arrays of N, 3 scalars, er (M×2), cs and sn (M×N), 10 scalars.
-    8 + 7 * n + 3 + 2 * m + 2 * m * n + 10
+    // 8 scalars, 7 arrays of N, 3 scalars, er (M×2), cs and sn (M×N), 14 scalars.
+    8 + 7 * n + 3 + 2 * m + 2 * m * n + 14
 }
 
 /// Why a blob could not be written or read.
@@ -270,7 +270,7 @@ fn le_u64(b: &[u8], at: usize) -> u64 {
 }
 
 /// Number of fields in the payload.
-const FIELDS: usize = 31;
+const FIELDS: usize = 35;
 
 /// Field names, payload order (the declaration order), and their layout.
 const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
@@ -302,8 +302,12 @@ const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
     ("csh", ShapeOf::Scalar),
     ("mu_ratio", ShapeOf::Scalar),
     ("inv_vs", ShapeOf::Scalar),
+    ("dphi", ShapeOf::Scalar),
     ("inv_dphi", ShapeOf::Scalar),
     ("arc", ShapeOf::Scalar),
+    ("sub_angle", ShapeOf::Scalar),
+    ("sub_cos", ShapeOf::Scalar),
+    ("sub_sin", ShapeOf::Scalar),
     ("max_speed", ShapeOf::Scalar),
 ];
 
@@ -366,8 +370,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         csh: T,
         mu_ratio: T,
         inv_vs: T,
+        dphi: T,
         inv_dphi: T,
         arc: T,
+        sub_angle: T,
+        sub_cos: T,
+        sub_sin: T,
         max_speed: T,
         rate_hz: f64,
     ) -> Self {
@@ -400,8 +408,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             csh,
             mu_ratio,
             inv_vs,
+            dphi,
             inv_dphi,
             arc,
+            sub_angle,
+            sub_cos,
+            sub_sin,
             max_speed,
             rate_hz,
         }
@@ -439,8 +451,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             one(&self.csh),
             one(&self.mu_ratio),
             one(&self.inv_vs),
+            one(&self.dphi),
             one(&self.inv_dphi),
             one(&self.arc),
+            one(&self.sub_angle),
+            one(&self.sub_cos),
+            one(&self.sub_sin),
             one(&self.max_speed),
         ]
     }
@@ -477,8 +493,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             one(&mut self.csh),
             one(&mut self.mu_ratio),
             one(&mut self.inv_vs),
+            one(&mut self.dphi),
             one(&mut self.inv_dphi),
             one(&mut self.arc),
+            one(&mut self.sub_angle),
+            one(&mut self.sub_cos),
+            one(&mut self.sub_sin),
             one(&mut self.max_speed),
         ]
     }
@@ -651,6 +671,10 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
             [[z; 2]; M],
             [[z; N]; M],
             [[z; N]; M],
+            z,
+            z,
+            z,
+            z,
             z,
             z,
             z,
@@ -846,11 +870,11 @@ mod tests {
         assert_eq!(c.values().count(), value_count(N, M));
         assert_eq!(
             Coefficients::<f32, N, M>::blob_len(),
-            32 + 4 * (21 + 7 * N + 2 * M + 2 * M * N)
+            32 + 4 * (25 + 7 * N + 2 * M + 2 * M * N)
         );
         assert_eq!(
             Coefficients::<f64, N, M>::blob_len(),
-            32 + 8 * (21 + 7 * N + 2 * M + 2 * M * N)
+            32 + 8 * (25 + 7 * N + 2 * M + 2 * M * N)
         );
     }
 
@@ -858,7 +882,7 @@ mod tests {
         let c = coeffs::<T>();
         let b = blob::<T>();
         assert_eq!(&b[..4], b"RTCF");
-        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 1);
+        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 2);
         assert_eq!(b[6], T::KIND);
         assert_eq!(b[7], 0);
         assert_eq!(u16::from_le_bytes([b[8], b[9]]), N as u16);
@@ -1098,19 +1122,22 @@ mod tests {
     }
 
     #[test]
-    fn version_2() {
-        let mut b = blob::<f64>();
-        b[4..6].copy_from_slice(&2u16.to_le_bytes());
-        assert_eq!(
-            Coefficients::<f64, N, M>::from_blob(&b),
-            Err(BlobError::UnsupportedVersion(2))
-        );
-        let mut b = blob::<f32>();
-        b[4..6].copy_from_slice(&2u16.to_le_bytes());
-        assert_eq!(
-            Coefficients::<f32, N, M>::from_blob(&b),
-            Err(BlobError::UnsupportedVersion(2))
-        );
+    fn other_versions() {
+        // Version 1 (before the moving contact elements) and any later one are refused.
+        for v in [1u16, VERSION + 1] {
+            let mut b = blob::<f64>();
+            b[4..6].copy_from_slice(&v.to_le_bytes());
+            assert_eq!(
+                Coefficients::<f64, N, M>::from_blob(&b),
+                Err(BlobError::UnsupportedVersion(v))
+            );
+            let mut b = blob::<f32>();
+            b[4..6].copy_from_slice(&v.to_le_bytes());
+            assert_eq!(
+                Coefficients::<f32, N, M>::from_blob(&b),
+                Err(BlobError::UnsupportedVersion(v))
+            );
+        }
     }
 
     #[test]
@@ -1279,8 +1306,12 @@ mod tests {
             c.csh,
             c.mu_ratio,
             c.inv_vs,
+            c.dphi,
             c.inv_dphi,
             c.arc,
+            c.sub_angle,
+            c.sub_cos,
+            c.sub_sin,
             c.max_speed,
             c.rate_hz,
         );

@@ -1,6 +1,7 @@
 //! Precomputed, read-only coefficients of the reduced model.
 
 use super::params::{ParamError, TireParams};
+use super::step::SUB_RAYS;
 use crate::float::Float;
 
 /// Slowest and fastest supported step rates, Hz.
@@ -23,7 +24,14 @@ pub enum CoefficientError {
         /// Its spectral radius.
         spectral_radius: f64,
     },
+    /// The contact elements are farther apart than [`MAX_ELEMENT_SPACING`] (too few elements
+    /// `M` for the footprint window).
+    ElementSpacing(f64),
 }
+
+/// Largest supported angle between neighbouring contact elements, rad: the step rotates the
+/// moving element grid by at most this angle with plain polynomials.
+pub const MAX_ELEMENT_SPACING: f64 = 0.2;
 
 impl From<ParamError> for CoefficientError {
     fn from(e: ParamError) -> Self {
@@ -47,6 +55,10 @@ impl core::fmt::Display for CoefficientError {
             } => write!(
                 f,
                 "the discrete system is unstable: mode n = {wave_number} has spectral radius {spectral_radius:.6} at spin {spin:.1} rad/s; raise the rate or use fewer modes"
+            ),
+            CoefficientError::ElementSpacing(d) => write!(
+                f,
+                "contact elements {d:.4} rad apart, more than {MAX_ELEMENT_SPACING} rad: use more elements or a smaller footprint window"
             ),
         }
     }
@@ -114,10 +126,19 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) mu_ratio: T,
     /// 1/sliding velocity, s/m.
     pub(crate) inv_vs: T,
+    /// Element spacing `Δφ`, rad.
+    pub(crate) dphi: T,
     /// 1/element spacing, 1/rad.
     pub(crate) inv_dphi: T,
     /// Element arc length at the belt, m.
     pub(crate) arc: T,
+    /// Spacing of the rays within an element, `ε = Δφ/SUB_RAYS`, rad (see
+    /// [`super::step::SUB_RAYS`]).
+    pub(crate) sub_angle: T,
+    /// `cos ε`.
+    pub(crate) sub_cos: T,
+    /// `sin ε`.
+    pub(crate) sub_sin: T,
     /// Highest checked speed, m/s.
     pub(crate) max_speed: T,
     /// The step rate, Hz.
@@ -135,12 +156,23 @@ fn tan_poly<T: Float>(x: T) -> T {
 
 /// `cos(y)` from `y²` by its Taylor series to y¹⁰.
 #[inline]
-fn cos_poly_y2<T: Float>(y2: T) -> T {
+pub(crate) fn cos_poly_y2<T: Float>(y2: T) -> T {
     T::ONE
         - y2 * (T::from_f64(0.5)
             - y2 * (T::from_f64(1.0 / 24.0)
                 - y2 * (T::from_f64(1.0 / 720.0)
                     - y2 * (T::from_f64(1.0 / 40_320.0) - y2 * T::from_f64(1.0 / 3_628_800.0)))))
+}
+
+/// `sin(y)` by its Taylor series to y¹¹.
+#[inline]
+pub(crate) fn sin_poly<T: Float>(y: T) -> T {
+    let y2 = y * y;
+    y * (T::ONE
+        - y2 * (T::from_f64(1.0 / 6.0)
+            - y2 * (T::from_f64(1.0 / 120.0)
+                - y2 * (T::from_f64(1.0 / 5_040.0)
+                    - y2 * (T::from_f64(1.0 / 362_880.0) - y2 * T::from_f64(1.0 / 39_916_800.0))))))
 }
 
 /// The discrete stiffness and gyroscopic step of one mode that make the step's free vibration
@@ -333,6 +365,9 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         // Contact elements, evenly over [π − a, π + a].
         let a = p.footprint_half_angle;
         let dphi = 2.0 * a / (M - 1) as f64;
+        if dphi > MAX_ELEMENT_SPACING {
+            return Err(CoefficientError::ElementSpacing(dphi));
+        }
         let mut er = [[T::ZERO; 2]; M];
         let mut cs = [[T::ZERO; N]; M];
         let mut sn = [[T::ZERO; N]; M];
@@ -396,8 +431,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             csh: T::from_f64(p.tread_shear_damping * area),
             mu_ratio: T::from_f64(p.sliding_friction_ratio),
             inv_vs: T::from_f64(1.0 / p.friction_sliding_velocity),
+            dphi: T::from_f64(dphi),
             inv_dphi: T::from_f64(1.0 / dphi),
             arc: T::from_f64(arc),
+            sub_angle: T::from_f64(dphi / SUB_RAYS as f64),
+            sub_cos: T::from_f64(libm::cos(dphi / SUB_RAYS as f64)),
+            sub_sin: T::from_f64(libm::sin(dphi / SUB_RAYS as f64)),
             max_speed: T::from_f64(p.max_speed),
             rate_hz,
         };

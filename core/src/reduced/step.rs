@@ -12,8 +12,11 @@
 //! ```
 //!
 //! whose free vibration is Eq. 8 at any belt spin `Ω`; `c` damps the motion relative to the
-//! rotating rim. The contact elements sit at fixed angles under the spindle; their shear state is
-//! carried with the belt material (semi-Lagrangian). Symplectic Euler, fixed step.
+//! rotating rim. The contact elements are pieces of tread that move with the belt's material
+//! through a window under the spindle, as the full model's tread elements do, so that each keeps
+//! its own stick/slip shear history (no transport between elements, hence no numerical
+//! diffusion of the shear) and a road feature stays under the same elements while it rolls
+//! through. Symplectic Euler, fixed step.
 
 use super::coefficients::Coefficients;
 use super::road::RoadProfile;
@@ -106,8 +109,13 @@ pub struct State<T: Float, const N: usize, const M: usize> {
     pub theta_rate: T,
     /// Wheel spin rate, rad/s.
     pub spin: T,
-    /// Shear deflection of the tread at each contact element, m.
+    /// Shear deflection of the tread at each contact element, m. The elements move with the
+    /// belt's material (see [`State::grid_offset`]), so each keeps its own shear history.
     pub shear: [T; M],
+    /// Position of the contact elements, which move with the belt: element `j` sits at
+    /// `φ_j + grid_offset·Δφ`, `0 <= grid_offset < 1`. When the offset passes a whole spacing
+    /// the elements are relabelled by one and a fresh, unsheared element enters at the edge.
+    pub grid_offset: T,
     /// Spindle velocity of the previous step, m/s.
     pub prev_velocity: [T; 2],
     /// Whether `prev_velocity` and `spin` hold a previous step's values.
@@ -133,6 +141,7 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
             theta_rate: T::ZERO,
             spin: T::ZERO,
             shear: [T::ZERO; M],
+            grid_offset: T::ZERO,
             prev_velocity: [T::ZERO; 2],
             primed: false,
         }
@@ -142,6 +151,7 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
         let mut s = self.theta
             + self.theta_rate
             + self.spin
+            + self.grid_offset
             + self.prev_velocity[0]
             + self.prev_velocity[1];
         for k in 0..N {
@@ -157,6 +167,10 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
 /// Samples along a contact ray on a rough road, and bisection steps on the crossing.
 const RAY_SAMPLES: usize = 8;
 const RAY_BISECTIONS: usize = 10;
+/// Rays per contact element, spread evenly over its arc (odd).
+pub const SUB_RAYS: usize = 2 * SUB_HALF + 1;
+/// Rays on each side of an element's centre ray.
+const SUB_HALF: usize = 2;
 
 /// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
 #[inline]
@@ -294,33 +308,43 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     };
     let omega_b = spin_now + s.theta_rate;
 
-    // Contact: forces at each element and the generalised forces on the modes.
+    // The contact elements move with the belt's material: this step they sit at
+    // φ_j + δ, δ = grid_offset·Δφ. The mode shapes there come from the tables at φ_j by
+    // rotating each mode's amplitudes by nδ (the field a·cos n(φ + δ) + b·sin n(φ + δ) is
+    // a'·cos nφ + b'·sin nφ with a' = a·cos nδ + b·sin nδ, b' = b·cos nδ − a·sin nδ), and the
+    // generalised forces found on the tables are rotated back. cos nδ and sin nδ are powers
+    // of (cos δ, sin δ), from polynomials (|δ| < Δφ <= 0.2 rad): no trigonometry.
+    let delta = s.grid_offset * c.dphi;
+    let (cd, sd) = (
+        super::coefficients::cos_poly_y2(delta * delta),
+        super::coefficients::sin_poly(delta),
+    );
+    let mut rot_c = [T::ZERO; N];
+    let mut rot_s = [T::ZERO; N];
+    let (mut cn_, mut sn_) = (T::ONE, T::ZERO);
+    for k in 0..N {
+        (cn_, sn_) = (cn_ * cd - sn_ * sd, sn_ * cd + cn_ * sd);
+        rot_c[k] = cn_;
+        rot_s[k] = sn_;
+    }
+    let mut ra = [T::ZERO; N];
+    let mut rb = [T::ZERO; N];
+    let mut rva = [T::ZERO; N];
+    let mut rvb = [T::ZERO; N];
+    for k in 0..N {
+        let (cc, ss) = (rot_c[k], rot_s[k]);
+        ra[k] = s.a[k] * cc + s.b[k] * ss;
+        rb[k] = s.b[k] * cc - s.a[k] * ss;
+        rva[k] = s.va[k] * cc + s.vb[k] * ss;
+        rvb[k] = s.vb[k] * cc - s.va[k] * ss;
+    }
+
+    // Contact: forces at each element and the generalised forces on the modes (on the
+    // tables' grid; rotated to the modes below).
     let mut qa = [T::ZERO; N];
     let mut qb = [T::ZERO; N];
     let mut q_theta = T::ZERO;
     let mut contacts = 0u32;
-    // Material carried by the belt: the shear state moves by Ω·dt in φ.
-    let shift = (omega_b * dt * c.inv_dphi)
-        .max(T::from_f64(-(M as f64)))
-        .min(T::from_f64(M as f64));
-    let shift_f = shift.to_f64();
-    let shift_i = libm::floor(shift_f);
-    let frac = T::from_f64(shift_f - shift_i);
-    let shift_i = shift_i as i64;
-    let old_shear = s.shear;
-    let carried = |j: usize| -> T {
-        // u at φ_j − shift·Δφ: between elements j − shift_i − 1 and j − shift_i.
-        let i1 = j as i64 - shift_i;
-        let i0 = i1 - 1;
-        let get = |i: i64| {
-            if i >= 0 && (i as usize) < M {
-                old_shear[i as usize]
-            } else {
-                T::ZERO
-            }
-        };
-        get(i1) * (T::ONE - frac) + get(i0) * frac
-    };
     let r = c.r;
     let mu_s = input.friction;
     let road_top = input.road.max_height();
@@ -330,11 +354,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // skipped before its slope and velocity are summed.
         let (mut w, mut v) = (T::ZERO, T::ZERO);
         for k in 0..N {
-            let (ak, bk) = (s.a[k], s.b[k]);
+            let (ak, bk) = (ra[k], rb[k]);
             w += ak * cs[k] + bk * sn[k];
             v += (bk * cs[k] - ak * sn[k]) * c.inv_n[k];
         }
-        let er = c.er[j];
+        let er0 = c.er[j];
+        let er = [er0[0] * cd + er0[1] * sd, er0[1] * cd - er0[0] * sd];
         let et = [er[1], -er[0]];
         let rw = r + w;
         let p = [
@@ -348,9 +373,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let (mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO);
         for k in 0..N {
             let (cc, ss) = (cs[k], sn[k]);
-            wp += (s.b[k] * cc - s.a[k] * ss) * c.nf[k];
-            wd += s.va[k] * cc + s.vb[k] * ss;
-            vd += (s.vb[k] * cc - s.va[k] * ss) * c.inv_n[k];
+            wp += (rb[k] * cc - ra[k] * ss) * c.nf[k];
+            wd += rva[k] * cc + rvb[k] * ss;
+            vd += (rvb[k] * cc - rva[k] * ss) * c.inv_n[k];
         }
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = wp - v;
@@ -360,10 +385,45 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             (r * er[1] - slope * et[1]) * inv_len,
         ];
         let tan = [-nrm[1], nrm[0]];
-        let Some(dist) = ray_distance(input.road, p, nrm, c.tread) else {
+        // Tread compression: the mean over SUB_RAYS rays spread evenly over the element's
+        // arc, at φ_j + k·ε (ε = Δφ/SUB_RAYS, |k| <= (SUB_RAYS − 1)/2), so that a road feature
+        // narrower than an element loads it in proportion to the part of its arc it covers.
+        // The belt between the rays is the tangent circle `R + w + w'·kε`; the rotations by
+        // kε come from powers of (cos ε, sin ε): no trigonometry.
+        let mut hits = 0u32;
+        let mut compression = T::ZERO;
+        if let Some(d) = ray_distance(input.road, p, nrm, c.tread) {
+            compression = c.tread - d;
+            hits += 1;
+        }
+        let (mut ce, mut se) = (T::ONE, T::ZERO);
+        for k in 1..=SUB_HALF {
+            (ce, se) = (
+                ce * c.sub_cos - se * c.sub_sin,
+                se * c.sub_cos + ce * c.sub_sin,
+            );
+            let offset = c.sub_angle * T::from_f64(k as f64);
+            for sign in [T::ONE, -T::ONE] {
+                let sk = sign * se;
+                let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
+                let ets = [ers[1], -ers[0]];
+                let rws = rw + wp * sign * offset;
+                let ps = [
+                    pc[0] + rws * ers[0] + v * ets[0],
+                    pc[1] + rws * ers[1] + v * ets[1],
+                ];
+                let ns = [nrm[0] * ce + nrm[1] * sk, nrm[1] * ce - nrm[0] * sk];
+                if let Some(d) = ray_distance(input.road, ps, ns, c.tread) {
+                    compression += c.tread - d;
+                    hits += 1;
+                }
+            }
+        }
+        if hits == 0 {
             s.shear[j] = T::ZERO;
             continue;
-        };
+        }
+        let dist = c.tread - compression * T::from_f64(1.0 / SUB_RAYS as f64);
         // Material velocity of the belt point.
         let vr = wd + omega_b * slope;
         let vt = vd + omega_b * r;
@@ -380,7 +440,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         }
         contacts += 1;
         let slide = vel[0] * tan[0] + vel[1] * tan[1];
-        let u = carried(j);
+        let u = s.shear[j];
         let trial = c.ks * u + c.csh * slide;
         let mu = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio) / (T::ONE + slide.abs() * c.inv_vs));
         let limit = mu * fn_;
@@ -405,6 +465,33 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     if contacts > 0 {
         flags |= Flags::CONTACT;
+    }
+    // Generalised forces from the grid at φ_j to the one at φ_j + δ: Q_a = cos nδ·qa −
+    // sin nδ·qb, Q_b = cos nδ·qb + sin nδ·qa.
+    for k in 0..N {
+        let (cc, ss, x, y) = (rot_c[k], rot_s[k], qa[k], qb[k]);
+        qa[k] = cc * x - ss * y;
+        qb[k] = cc * y + ss * x;
+    }
+
+    // The elements move on with the belt by Ω·dt; past a whole spacing they are relabelled
+    // (their shear moves with them) and fresh material enters at the edge.
+    let moved = (s.grid_offset + omega_b * dt * c.inv_dphi)
+        .max(T::from_f64(-(M as f64)))
+        .min(T::from_f64(M as f64));
+    let whole = libm::floor(moved.to_f64());
+    s.grid_offset = moved - T::from_f64(whole);
+    let whole = whole as i64;
+    if whole != 0 {
+        let old = s.shear;
+        for j in 0..M {
+            let i = j as i64 - whole;
+            s.shear[j] = if i >= 0 && (i as usize) < M {
+                old[i as usize]
+            } else {
+                T::ZERO
+            };
+        }
     }
 
     // Spindle force and moment on the wheel from the sidewall (translation and torsion modes).
