@@ -145,6 +145,58 @@ fn energy_drifts_less_than_0_1_percent_in_1_s_spinning_unloaded() {
     assert!(e0 > 4000.0, "the rigid spin alone holds {e0} J");
 }
 
+/// Total angular momentum about the fixed spindle, rim plus belt nodes, kg·m²/s about +y.
+fn angular_momentum(m: &FullModel, s: &ringtire_host_sim::full::State) -> f64 {
+    let node_mass = m.params.belt_mass / m.params.segments as f64;
+    let belt: f64 = s
+        .pos
+        .iter()
+        .zip(&s.vel)
+        .map(|(p, v)| {
+            let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
+            node_mass * (rz * v[0] - rx * v[1])
+        })
+        .sum();
+    m.params.wheel_inertia * s.omega + belt
+}
+
+/// Every force of the free tire (no road) is internal, the quasistatic rigs' relaxation damping
+/// included: it damps the belt against the rim, and the rim takes its reaction. So the total
+/// angular momentum of rim and belt is conserved by the step (symplectic Euler conserves it
+/// exactly for internal forces, up to rounding), while the damping brings the belt to the rim's
+/// spin. Without the reaction the relaxation damping drove a 10 Hz fore-aft oscillation of
+/// several kN in the quasistatic envelopment.
+#[test]
+fn relaxation_damping_conserves_angular_momentum() {
+    let (_, mut m) = model(128, ModelOptions::default());
+    let road = Road::flat();
+    // Rim at 10 rad/s, belt at 14 rad/s: the damping has work to do.
+    let mut s = m.initial_state([0.0, 1.0], [0.0, 0.0], 10.0);
+    for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
+        let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
+        *v = [14.0 * rz, -14.0 * rx];
+    }
+    let ctl = Control {
+        spindle: Spindle::Fixed,
+        spin: Spin::Free { torque: 0.0 },
+        relax: settle::RELAX,
+    };
+    let l0 = angular_momentum(&m, &s);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        m.step(&mut s, &road, &ctl);
+        worst = worst.max((angular_momentum(&m, &s) - l0).abs());
+    }
+    // After 0.2 s (70 relaxation time constants) the belt turns with the rim, at the common
+    // spin that conserves the momentum: (IW·10 + I_belt·14)/(IW + I_belt).
+    let r = m.params.belt_radius;
+    let ib = m.params.belt_mass * r * r;
+    let iw = m.params.wheel_inertia;
+    let common = (iw * 10.0 + ib * 14.0) / (iw + ib);
+    assert!((s.omega - common).abs() < 0.02, "{} vs {common}", s.omega);
+    assert!(worst / l0.abs() < 1e-9, "drift {worst} of {l0}");
+}
+
 #[test]
 fn quasistatic_envelopment_shows_the_papers_trends() {
     let (_, mut m) = model(128, ModelOptions::default());
@@ -152,6 +204,12 @@ fn quasistatic_envelopment_shows_the_papers_trends() {
     for p in [2670.0, 4450.0, 6230.0, 8010.0, 9790.0] {
         let c = envelop::run_one(&mut m, p, 0.014, 0.5).unwrap();
         let k = c.metrics();
+        // A free wheel rolled slowly over the cleat: the fore-aft force is the cleat's
+        // horizontal reaction, a fraction of the vertical one, never a sustained oscillation
+        // (the unreacted relaxation damping once drove one of over 10 kN).
+        let fx_max = c.fx.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+        let fz_max = c.fz.iter().fold(0.0f64, |a, f| a.max(*f));
+        assert!(fx_max < 0.15 * fz_max, "{p} N: |Fx| up to {fx_max} N");
         if p >= 6230.0 {
             assert!(
                 k.centre_minimum,

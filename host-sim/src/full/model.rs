@@ -661,6 +661,8 @@ impl FullModel {
         let inv_m = 1.0 / d.m;
         let f = &self.scratch.force;
         let relax = ctl.relax;
+        // Moment of the relaxation forces' reaction on the rim, N·m about +y.
+        let mut relax_moment = 0.0;
         for i in 0..d.n {
             let mut a = [f[i][0] * inv_m, f[i][1] * inv_m];
             if relax > 0.0 {
@@ -670,8 +672,11 @@ impl FullModel {
                     s.center_vel[0] + s.omega * rz,
                     s.center_vel[1] - s.omega * rx,
                 ];
-                a[0] -= relax * (s.vel[i][0] - vr[0]);
-                a[1] -= relax * (s.vel[i][1] - vr[1]);
+                let da = [relax * (s.vel[i][0] - vr[0]), relax * (s.vel[i][1] - vr[1])];
+                a[0] -= da[0];
+                a[1] -= da[1];
+                // The damping acts between the belt and the rim: the rim takes the reaction.
+                relax_moment += d.m * (rz * da[0] - rx * da[1]);
             }
             s.vel[i][0] += dt * a[0];
             s.vel[i][1] += dt * a[1];
@@ -679,7 +684,7 @@ impl FullModel {
             s.pos[i][1] += dt * s.vel[i][1];
         }
         if let Spin::Free { torque } = ctl.spin {
-            s.omega += dt * (my + torque) / self.params.wheel_inertia;
+            s.omega += dt * (my + relax_moment + torque) / self.params.wheel_inertia;
         }
         s.theta += dt * s.omega;
         match ctl.spindle {
