@@ -293,8 +293,8 @@ const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
     ("c0", ShapeOf::Scalar),
     ("k1", ShapeOf::Scalar),
     ("er", ShapeOf::MatrixTwo),
-    ("cs", ShapeOf::MatrixN),
-    ("sn", ShapeOf::MatrixN),
+    ("cs", ShapeOf::MatrixM),
+    ("sn", ShapeOf::MatrixM),
     ("kn", ShapeOf::Scalar),
     ("cn", ShapeOf::Scalar),
     ("ks", ShapeOf::Scalar),
@@ -318,8 +318,8 @@ enum ShapeOf {
     Array,
     /// Rows of two.
     MatrixTwo,
-    /// Rows of `N`.
-    MatrixN,
+    /// Rows of `M`.
+    MatrixM,
 }
 
 /// Whether `name` is a plain Rust identifier (ASCII).
@@ -361,8 +361,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         c0: T,
         k1: T,
         er: [[T; 2]; M],
-        cs: [[T; N]; M],
-        sn: [[T; N]; M],
+        cs: [[T; M]; N],
+        sn: [[T; M]; N],
         kn: T,
         cn: T,
         ks: T,
@@ -669,8 +669,8 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
             z,
             z,
             [[z; 2]; M],
-            [[z; N]; M],
-            [[z; N]; M],
+            [[z; M]; N],
+            [[z; M]; N],
             z,
             z,
             z,
@@ -763,11 +763,11 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
                     }
                     writeln!(w, "    ],")?;
                 }
-                ShapeOf::MatrixTwo | ShapeOf::MatrixN => {
+                ShapeOf::MatrixTwo | ShapeOf::MatrixM => {
                     let cols = if matches!(shape, ShapeOf::MatrixTwo) {
                         2
                     } else {
-                        N
+                        M
                     };
                     writeln!(w, "    [")?;
                     for row in values.chunks(cols.max(1)) {
@@ -1215,7 +1215,7 @@ mod tests {
     #[test]
     fn write_refuses_non_finite() {
         let mut c = coeffs::<f32>();
-        c.cs[3][2] = f32::NAN;
+        c.cs[2][3] = f32::NAN;
         let mut out = vec![0u8; Coefficients::<f32, N, M>::blob_len()];
         assert_eq!(c.write_blob(&mut out), Err(BlobError::NonFinite));
     }

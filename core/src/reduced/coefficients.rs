@@ -108,10 +108,11 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) k1: T,
     /// Radial unit vector of each contact element, `(sin φ, cos φ)`.
     pub(crate) er: [[T; 2]; M],
-    /// `cos(n·φ_j)`.
-    pub(crate) cs: [[T; N]; M],
-    /// `sin(n·φ_j)`.
-    pub(crate) sn: [[T; N]; M],
+    /// `cos(n·φ_j)`, mode-major: `cs[n − 1][j]` (the step's sums over elements run along
+    /// rows).
+    pub(crate) cs: [[T; M]; N],
+    /// `sin(n·φ_j)`, mode-major as `cs`.
+    pub(crate) sn: [[T; M]; N],
     /// Tread radial stiffness per element, N/m.
     pub(crate) kn: T,
     /// Tread radial damping per element, N·s/m.
@@ -369,15 +370,15 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             return Err(CoefficientError::ElementSpacing(dphi));
         }
         let mut er = [[T::ZERO; 2]; M];
-        let mut cs = [[T::ZERO; N]; M];
-        let mut sn = [[T::ZERO; N]; M];
+        let mut cs = [[T::ZERO; M]; N];
+        let mut sn = [[T::ZERO; M]; N];
         for j in 0..M {
             let phi = core::f64::consts::PI - a + dphi * j as f64;
             er[j] = [T::from_f64(libm::sin(phi)), T::from_f64(libm::cos(phi))];
             for k in 0..N {
                 let n = (k + 1) as f64;
-                cs[j][k] = T::from_f64(libm::cos(n * phi));
-                sn[j][k] = T::from_f64(libm::sin(n * phi));
+                cs[k][j] = T::from_f64(libm::cos(n * phi));
+                sn[k][j] = T::from_f64(libm::sin(n * phi));
             }
         }
         let arc = r * dphi;

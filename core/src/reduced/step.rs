@@ -348,16 +348,24 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let r = c.r;
     let mu_s = input.friction;
     let road_top = input.road.max_height();
+    // Radial and tangential belt displacement at every element, summed mode by mode along the
+    // tables' rows (contiguous, so the element loop vectorises where the target can):
+    // w_j = Σ a'cos nφ_j + b'sin nφ_j, v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n.
+    let mut wj = [T::ZERO; M];
+    let mut vj = [T::ZERO; M];
+    for k in 0..N {
+        let (ak, bk) = (ra[k], rb[k]);
+        let (an, bn) = (ak * c.inv_n[k], bk * c.inv_n[k]);
+        let (csk, snk) = (&c.cs[k], &c.sn[k]);
+        for j in 0..M {
+            wj[j] += ak * csk[j] + bk * snk[j];
+            vj[j] += bn * csk[j] - an * snk[j];
+        }
+    }
     for j in 0..M {
-        let (cs, sn) = (&c.cs[j], &c.sn[j]);
         // Position first: an element whose tread cannot reach the road's highest point is
         // skipped before its slope and velocity are summed.
-        let (mut w, mut v) = (T::ZERO, T::ZERO);
-        for k in 0..N {
-            let (ak, bk) = (ra[k], rb[k]);
-            w += ak * cs[k] + bk * sn[k];
-            v += (bk * cs[k] - ak * sn[k]) * c.inv_n[k];
-        }
+        let (w, v) = (wj[j], vj[j]);
         let er0 = c.er[j];
         let er = [er0[0] * cd + er0[1] * sd, er0[1] * cd - er0[0] * sd];
         let et = [er[1], -er[0]];
@@ -372,7 +380,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         }
         let (mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO);
         for k in 0..N {
-            let (cc, ss) = (cs[k], sn[k]);
+            let (cc, ss) = (c.cs[k][j], c.sn[k][j]);
             wp += (rb[k] * cc - ra[k] * ss) * c.nf[k];
             wd += rva[k] * cc + rvb[k] * ss;
             vd += (rvb[k] * cc - rva[k] * ss) * c.inv_n[k];
@@ -458,8 +466,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let ft = f[0] * et[0] + f[1] * et[1];
         for k in 0..N {
             let ftn = ft * c.inv_n[k];
-            qa[k] += fr * cs[k] - ftn * sn[k];
-            qb[k] += fr * sn[k] + ftn * cs[k];
+            let (cc, ss) = (c.cs[k][j], c.sn[k][j]);
+            qa[k] += fr * cc - ftn * ss;
+            qb[k] += fr * ss + ftn * cc;
         }
         q_theta += ft * rw;
     }
