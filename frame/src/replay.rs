@@ -1,4 +1,4 @@
-//! The files of the QEMU replay (see `firmware-example/README` in the repository README).
+//! The files of the QEMU replay of `firmware-example/` (see "Firmware example" in the README).
 //!
 //! **Inputs file** (written by `ringtire replay export`, read by the firmware's replay build
 //! through semihosting): an [`InputsHeader`], the road's samples (`road_samples` × f32,
