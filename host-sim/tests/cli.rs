@@ -512,3 +512,53 @@ fn wcet_prints_the_summary_and_never_crashes_on_privileges() {
     assert!(v["mlockall"].is_boolean());
     fails_with(&ringtire(&["wcet", "--rate-hz", "100"]), &["--rate-hz"]);
 }
+
+#[test]
+fn replay_export_and_check_errors_are_clear() {
+    let dir = std::env::temp_dir().join(format!("ringtire-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let inputs = dir.join("inputs.bin");
+    let p = |x: &std::path::Path| x.to_str().expect("utf-8").to_owned();
+    let o = ringtire(&["replay", "export", "--steps", "50", "--out", &p(&inputs)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&inputs).expect("inputs");
+    assert_eq!(&bytes[..4], b"RTRI");
+    // 32-byte header, 81 road samples, 50 frames of 44 bytes.
+    assert_eq!(bytes.len(), 32 + 4 * 81 + 50 * 44);
+    fails_with(
+        &ringtire(&["replay", "export", "--speed-kmh", "0", "--out", &p(&inputs)]),
+        &["--speed-kmh", "1..=200"],
+    );
+    let missing = dir.join("no-such-trace.bin");
+    fails_with(
+        &ringtire(&[
+            "replay",
+            "check",
+            "--inputs",
+            &p(&inputs),
+            "--trace",
+            &p(&missing),
+            "--outputs",
+            &p(&missing),
+        ]),
+        &["no-such-trace.bin", "cannot read"],
+    );
+    let garbage = Temp::new(
+        "replay-garbage.bin",
+        "not a replay file at all, but long enough",
+    );
+    fails_with(
+        &ringtire(&[
+            "replay",
+            "check",
+            "--inputs",
+            garbage.path(),
+            "--trace",
+            &p(&missing),
+            "--outputs",
+            &p(&missing),
+        ]),
+        &["replay-garbage.bin", "bad magic"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
