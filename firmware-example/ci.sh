@@ -13,7 +13,9 @@
 #   6. the replay again with a bad-CRC frame and a sequence gap inserted: both counted and
 #      ignored, the node runs on, the remaining steps still bit-identical;
 #   7. flash and RAM sizes, and the coefficient table's share.
-# Results land in target/firmware/ (summary.txt, counts.txt, defmt.log, sizes.txt).
+# Results land in target/firmware/ (summary.txt, counts.txt, defmt.log, sizes.txt). With
+# PROFILE=1 the first replay also records where the steps' instructions go (profile.txt: by
+# function and by source line, from qemu-plugin/profile.py).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 fw="$root/firmware-example"
@@ -86,7 +88,7 @@ step "QEMU replay (mps2-an386, Cortex-M4F), twice"
 for run in 1 2; do
   (cd "$run_dir" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -kernel "$elf" \
-    -plugin "$out/libstep_count.so,begin=0x$begin,end=0x$end,exclude=0x$systick+0x$systick_len,out=$out/counts$run.txt" \
+    -plugin "$out/libstep_count.so,begin=0x$begin,end=0x$end,exclude=0x$systick+0x$systick_len,out=$out/counts$run.txt${PROFILE:+,profile=$out/profile$run.txt}" \
     >"$out/defmt$run.raw" 2>"$out/qemu$run.log") || {
     echo "error: the firmware did not exit with success (run $run); its log:" >&2
     defmt-print -e "$elf" <"$out/defmt$run.raw" >&2 || true
@@ -103,6 +105,9 @@ cp "$out/counts1.txt" "$out/counts.txt"
 plugin_summary=$(grep "^step_count:" "$out/qemu1.log")
 echo "$plugin_summary"
 echo "per-step instruction counts identical in both runs"
+if [ -n "${PROFILE:-}" ]; then
+  python3 "$fw/qemu-plugin/profile.py" "$elf" "$out/profile1.txt" "$(wc -l <"$out/counts1.txt")" | tee "$out/profile.txt"
+fi
 
 step "bit identity: ringtire replay check"
 cargo run -q --release -p ringtire-host-sim -- replay check --inputs "$run_dir/replay-inputs.bin" \
