@@ -170,7 +170,7 @@ const RAY_BISECTIONS: usize = 10;
 /// Rays per contact element, spread evenly over its arc (odd).
 pub const SUB_RAYS: usize = 2 * SUB_HALF + 1;
 /// Rays on each side of an element's centre ray.
-const SUB_HALF: usize = 2;
+const SUB_HALF: usize = 4;
 
 /// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
 #[inline]
