@@ -53,6 +53,11 @@ pub trait Float:
     }
     /// The raw bits, widened to u64 (f32 bits in the low half), for bit-exact comparisons.
     fn bits(self) -> u64;
+    /// Conversion from a small integer (exact below 2^24 for f32), with the target's native
+    /// conversion: no detour through f64, which is soft-float on a Cortex-M4F.
+    fn from_u32(v: u32) -> Self;
+    /// The integer part toward zero, saturating (NaN gives 0): `as u32`.
+    fn trunc_u32(self) -> u32;
 }
 
 impl Float for f32 {
@@ -82,6 +87,16 @@ impl Float for f32 {
     fn bits(self) -> u64 {
         u64::from(self.to_bits())
     }
+    #[inline]
+    #[allow(clippy::cast_precision_loss)] // exact for the small counts it is used for
+    fn from_u32(v: u32) -> Self {
+        v as f32
+    }
+    #[inline]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    fn trunc_u32(self) -> u32 {
+        self as u32
+    }
 }
 
 impl Float for f64 {
@@ -110,5 +125,14 @@ impl Float for f64 {
     #[inline]
     fn bits(self) -> u64 {
         self.to_bits()
+    }
+    #[inline]
+    fn from_u32(v: u32) -> Self {
+        f64::from(v)
+    }
+    #[inline]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    fn trunc_u32(self) -> u32 {
+        self as u32
     }
 }

@@ -81,9 +81,10 @@ impl<T: Float> RoadProfile<T> for SampledRoad<'_, T> {
         if !u.is_finite() || u < T::ZERO {
             return T::ZERO;
         }
-        let uf = u.to_f64();
-        let i = uf as usize;
-        let t = T::from_f64(uf - i as f64);
+        // u >= 0: its integer part and the fraction, exactly, in T (no f64 on the way).
+        let iu = u.trunc_u32();
+        let t = u - T::from_u32(iu);
+        let i = iu as usize;
         match (self.heights.get(i), self.heights.get(i + 1)) {
             (Some(&a), Some(&b)) => a + (b - a) * t,
             _ => T::ZERO,

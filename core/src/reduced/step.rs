@@ -206,8 +206,8 @@ fn ray_distance<T: Float, R: RoadProfile<T> + ?Sized>(
     let mut lo = T::ZERO;
     let mut hi = T::ZERO;
     let mut found = false;
-    for k in 1..=RAY_SAMPLES {
-        let s = step * T::from_f64(k as f64);
+    for k in 1..=RAY_SAMPLES as u32 {
+        let s = step * T::from_u32(k);
         if g(s) <= T::ZERO {
             hi = s;
             found = true;
@@ -405,12 +405,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             hits += 1;
         }
         let (mut ce, mut se) = (T::ONE, T::ZERO);
-        for k in 1..=SUB_HALF {
+        for k in 1..=SUB_HALF as u32 {
             (ce, se) = (
                 ce * c.sub_cos - se * c.sub_sin,
                 se * c.sub_cos + ce * c.sub_sin,
             );
-            let offset = c.sub_angle * T::from_f64(k as f64);
+            let offset = c.sub_angle * T::from_u32(k);
             for sign in [T::ONE, -T::ONE] {
                 let sk = sign * se;
                 let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
@@ -488,9 +488,21 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let moved = (s.grid_offset + omega_b * dt * c.inv_dphi)
         .max(T::from_f64(-(M as f64)))
         .min(T::from_f64(M as f64));
-    let whole = libm::floor(moved.to_f64());
-    s.grid_offset = moved - T::from_f64(whole);
-    let whole = whole as i64;
+    // floor(moved), in T: moved + M >= 0, and both it and its integer part are exact.
+    let m_t = T::from_u32(M as u32);
+    let up = (moved + m_t).trunc_u32();
+    let mut whole = i64::from(up) - M as i64;
+    let mut base = T::from_u32(up) - m_t;
+    if base > moved {
+        whole -= 1;
+        base -= T::ONE;
+    }
+    s.grid_offset = moved - base;
+    if s.grid_offset >= T::ONE {
+        // moved a hair below an integer, rounded up by the subtraction.
+        s.grid_offset -= T::ONE;
+        whole += 1;
+    }
     if whole != 0 {
         let old = s.shear;
         for j in 0..M {
@@ -572,7 +584,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         fx,
         fz,
         my,
-        contact_length: c.arc * T::from_f64(f64::from(contacts)),
+        contact_length: c.arc * T::from_u32(contacts),
         rolling_radius,
         spin: spin_next,
         flags: Flags(flags),
