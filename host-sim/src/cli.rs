@@ -49,6 +49,42 @@ pub enum Command {
     Compare(CompareArgs),
     /// Worst-case step time of the reduced model on 2 cores, as a HIL rig runs it.
     Wcet(WcetArgs),
+    /// The validation report: every stage on the bundled tire, figures, CSV, checks table.
+    Demo(DemoArgs),
+}
+
+/// `ringtire demo`.
+///
+/// Runs the identification (Table 2), the modal rig, static load, quasistatic envelopment,
+/// the cleat runs with waterfall and orbit, `compare` and a short `wcet`, and writes
+/// `report.html` (self-contained), every figure as SVG, every time history as CSV and
+/// `summary.json` to --out.
+///
+/// Exit status: 0 when every stage ran (failed checks are reported in the table and in
+/// summary.json, not in the exit status); 1 when a stage failed to run (the report is still
+/// written, with that stage marked failed and its error); with --strict, 2 when every stage ran
+/// but a check failed.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// A reduced version (fewer speeds, preloads and sizes, shorter runs) in under a minute.
+    #[arg(long)]
+    pub quick: bool,
+    /// Exit with status 2 when a check fails (and every stage ran).
+    #[arg(long)]
+    pub strict: bool,
+    /// Tire file (default: the bundled P235/75R17), or bundled:NAME.
+    #[arg(long, value_name = "FILE")]
+    pub tire: Option<String>,
+    /// Measured modes for the Table 2 identification (default: the paper's Table 1,
+    /// bundled:modes/p235-70r17-exp).
+    #[arg(long, value_name = "FILE")]
+    pub modes: Option<String>,
+    /// FE modes for the last row of Table 2 (default: bundled:modes/p235-70r17-fe).
+    #[arg(long, value_name = "FILE")]
+    pub fe_modes: Option<String>,
 }
 
 /// `ringtire wcet`.

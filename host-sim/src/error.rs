@@ -53,9 +53,22 @@ pub enum Error {
     /// The result was computed but fails a physical check; the report was still printed.
     #[error("{0}")]
     Rejected(String),
+    /// `demo --strict`: every stage ran, the report was written, and some checks failed.
+    #[error("{0}")]
+    ChecksFailed(String),
 }
 
 impl Error {
+    /// The process exit status for this error: 2 for [`Error::ChecksFailed`], 1 otherwise.
+    #[must_use]
+    pub fn exit_code(&self) -> u8 {
+        if matches!(self, Self::ChecksFailed(_)) {
+            2
+        } else {
+            1
+        }
+    }
+
     /// A field error.
     pub fn field(file: &str, field: impl Into<String>, message: impl ToString) -> Self {
         Error::Field {

@@ -5,6 +5,7 @@
 pub mod bundled;
 pub mod cli;
 pub mod commands;
+pub mod demo;
 pub mod error;
 pub mod full;
 pub mod modal_file;

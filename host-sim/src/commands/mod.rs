@@ -30,5 +30,6 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Export(a) => export::run(a),
         Command::Compare(a) => crate::rigs::compare::run(a),
         Command::Wcet(a) => crate::wcet::run(a),
+        Command::Demo(a) => crate::demo::run(a),
     }
 }

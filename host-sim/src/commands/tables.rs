@@ -136,7 +136,8 @@ const NO_CB_OPTIONS: [(&str, u32, Bending); 4] = [
     ),
 ];
 
-fn opts(formulation: Formulation, max: u32, bending: Bending) -> FitOptions {
+/// The fit options of one row: formulation, highest wave number used, treatment of cB.
+pub fn opts(formulation: Formulation, max: u32, bending: Bending) -> FitOptions {
     FitOptions {
         formulation,
         bending,
@@ -336,7 +337,11 @@ pub fn run(args: &TablesArgs) -> Result<()> {
 
 /// Fig. 3: the five measured modes against the ring model fitted with four or five modes,
 /// with cB fitted, zero before, or zero after the fit (paper formulation).
-fn plot_fig3(path: &std::path::Path, exp: &ModalData) -> Result<()> {
+/// Fig. 3: the measured modes against the six fit options (paper formulation), to `path` (SVG).
+///
+/// # Errors
+/// A write error.
+pub fn plot_fig3(path: &std::path::Path, exp: &ModalData) -> Result<()> {
     use crate::plot::{Chart, Series, Style};
     let mut series = vec![Series::new(
         "measured (Table 1)",

@@ -19,7 +19,8 @@ use crate::signal;
 use crate::tire_file::TireFile;
 use serde_json::{Value, json};
 
-const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
+/// The five preloads of the paper's envelopment tests (Figs. 10, 11), N.
+pub const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
 const WINDOW: (f64, f64) = (-0.1, 0.5);
 
 /// Cleat agreement at one speed.
@@ -91,7 +92,7 @@ pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
 
 /// Largest difference of the normalised curves, both smoothed over ±5 mm (both models' tread
 /// discretisation ripples at a few mm).
-fn max_curve_diff(a: &envelop::Envelopment, b: &envelop::Envelopment) -> f64 {
+pub fn max_curve_diff(a: &envelop::Envelopment, b: &envelop::Envelopment) -> f64 {
     let (ra, rb) = (a.smoothed_ratio(5e-3), b.smoothed_ratio(5e-3));
     a.x.iter()
         .zip(&ra)
@@ -121,11 +122,141 @@ fn parse_sizes(v: &[String]) -> Result<Vec<(usize, usize)>> {
         .collect()
 }
 
+/// Thresholds of the agreement (issue: reduced model): static stiffness, contact length
+/// (relative), envelopment curves (absolute, normalised), cleat NRMSE of Fz and Fx, peak
+/// frequencies (Hz) and force excursions (relative).
+pub const THRESHOLDS: Thresholds = Thresholds {
+    stiffness: 0.03,
+    contact_length: 0.05,
+    envelop: 0.05,
+    nrmse: 0.10,
+    peak_hz: 3.0,
+    peak_force: 0.10,
+};
+
+/// The agreement thresholds; see [`THRESHOLDS`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Thresholds {
+    /// Static vertical stiffness, relative.
+    pub stiffness: f64,
+    /// Contact length, relative.
+    pub contact_length: f64,
+    /// Largest difference of the normalised envelopment curves.
+    pub envelop: f64,
+    /// Cleat NRMSE of Fz and of Fx.
+    pub nrmse: f64,
+    /// Peak-frequency distance, Hz.
+    pub peak_hz: f64,
+    /// Force excursions, relative.
+    pub peak_force: f64,
+}
+
+/// The full model's runs the reduced model is compared against.
+pub struct FullReference<'a> {
+    /// Static result at 4450 N.
+    pub at_preload: &'a static_rig::AtPreload,
+    /// Envelopment curves (14 mm square cleat, 0.5 m/s), one per preload.
+    pub envelop: &'a [envelop::Envelopment],
+    /// Cleat runs (10 mm semicircle, 4450 N), one per speed.
+    pub cleat: &'a [CleatRun],
+    /// Unloaded radius, m.
+    pub unloaded_radius: f64,
+    /// Tread plus sidewall, m.
+    pub max_deflection: f64,
+}
+
+/// One reduced-model size against the full model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SizeAgreement {
+    /// Modes N and contact elements M.
+    pub size: (usize, usize),
+    /// The reduced model's static result at 4450 N.
+    pub at_preload: static_rig::AtPreload,
+    /// Relative stiffness difference, reduced over full minus one.
+    pub stiffness_rel: f64,
+    /// Relative contact-length difference.
+    pub contact_length_rel: f64,
+    /// Per preload: the preload (N) and the largest difference of the normalised curves.
+    pub envelop: Vec<(f64, f64)>,
+    /// Per cleat speed.
+    pub cleat: Vec<CleatAgreement>,
+}
+
+impl SizeAgreement {
+    /// Largest envelopment difference.
+    #[must_use]
+    pub fn envelop_max(&self) -> f64 {
+        self.envelop.iter().map(|e| e.1).fold(0.0, f64::max)
+    }
+
+    /// Largest of one cleat metric over the speeds.
+    #[must_use]
+    pub fn cleat_max(&self, metric: fn(&CleatAgreement) -> f64) -> f64 {
+        self.cleat.iter().map(metric).fold(0.0, f64::max)
+    }
+
+    /// Whether every metric is within [`THRESHOLDS`].
+    #[must_use]
+    pub fn within(&self) -> bool {
+        let t = THRESHOLDS;
+        self.stiffness_rel.abs() <= t.stiffness
+            && self.contact_length_rel.abs() <= t.contact_length
+            && self.envelop_max() <= t.envelop
+            && self.cleat_max(|c| c.nrmse_fz) <= t.nrmse
+            && self.cleat_max(|c| c.nrmse_fx) <= t.nrmse
+            && self.cleat_max(|c| c.peak_hz) <= t.peak_hz
+            && self.cleat_max(|c| c.peak_force) <= t.peak_force
+    }
+}
+
+/// Runs the reduced model of size `(n, m)` at 10 kHz on the rigs of `full` and compares.
+///
+/// # Errors
+/// Setup errors of the reduced model, an impossible preload.
+pub fn size_agreement(
+    tire: &TireFile,
+    full: &FullReference<'_>,
+    n: usize,
+    m: usize,
+) -> Result<SizeAgreement> {
+    let tp = reduced_host::params_from_tire(tire)?;
+    let model = reduced_host::build(&tp, 10_000.0, n, m)?;
+    let mut su = ReducedSetup {
+        r0: full.unloaded_radius,
+        max_deflection: full.max_deflection,
+        tire: tire.clone(),
+        model,
+    };
+    let shape = CleatShape::Semicircular { radius: 0.01 };
+    let fs = full.at_preload;
+    let rs = red::at_preload(&mut su, 4450.0)?;
+    let envelop = full
+        .envelop
+        .iter()
+        .map(|f| {
+            red::envelop_one(&mut su, f.preload, 0.014, 0.5)
+                .map(|r| (f.preload, max_curve_diff(f, &r)))
+        })
+        .collect::<Result<_>>()?;
+    let cleat = full
+        .cleat
+        .iter()
+        .map(|f| red::cleat_run(&mut su, 4450.0, &shape, f.speed).map(|r| cleat_agreement(f, &r)))
+        .collect::<Result<_>>()?;
+    Ok(SizeAgreement {
+        size: (n, m),
+        stiffness_rel: rs.stiffness / fs.stiffness - 1.0,
+        contact_length_rel: rs.contact_length / fs.contact_length - 1.0,
+        at_preload: rs,
+        envelop,
+        cleat,
+    })
+}
+
 /// Runs `ringtire compare`.
 ///
 /// # Errors
 /// Setup errors of either model.
-#[allow(clippy::too_many_lines)]
 pub fn run(args: &CompareArgs) -> Result<()> {
     let out = Out { json: args.json };
     let sizes = parse_sizes(&args.sizes)?;
@@ -155,6 +286,13 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         .map(|&v| cleat::run_speed(&mut full, &prep, Surface::Flat, &shape, v / 3.6))
         .collect::<Result<_>>()?;
     pb.finish_and_clear();
+    let reference = FullReference {
+        at_preload: &fs,
+        envelop: &fenv,
+        cleat: &fcl,
+        unloaded_radius: full.params.unloaded_radius,
+        max_deflection: full.params.tread_thickness + full.params.sidewall_height(),
+    };
 
     let mut t = Table::new(&[
         "N:M",
@@ -169,42 +307,16 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     ]);
     let mut js = Vec::new();
     for (n, m) in sizes {
-        let tp = reduced_host::params_from_tire(&tire)?;
-        let model = reduced_host::build(&tp, 10_000.0, n, m)?;
-        let mut su = ReducedSetup {
-            r0: full.params.unloaded_radius,
-            max_deflection: full.params.tread_thickness + full.params.sidewall_height(),
-            tire: tire.clone(),
-            model,
-        };
-        let rs = red::at_preload(&mut su, 4450.0)?;
-        let stiff = rs.stiffness / fs.stiffness - 1.0;
-        let len = rs.contact_length / fs.contact_length - 1.0;
-        let env: Vec<f64> = PRELOADS
-            .iter()
-            .zip(&fenv)
-            .map(|(&p, f)| red::envelop_one(&mut su, p, 0.014, 0.5).map(|r| max_curve_diff(f, &r)))
-            .collect::<Result<_>>()?;
-        let cl: Vec<CleatAgreement> = args
-            .speeds
-            .iter()
-            .zip(&fcl)
-            .map(|(&v, f)| {
-                red::cleat_run(&mut su, 4450.0, &shape, v / 3.6).map(|r| cleat_agreement(f, &r))
-            })
-            .collect::<Result<_>>()?;
-        let env_max = env.iter().copied().fold(0.0, f64::max);
-        let nz = cl.iter().map(|c| c.nrmse_fz).fold(0.0, f64::max);
-        let nx = cl.iter().map(|c| c.nrmse_fx).fold(0.0, f64::max);
-        let ph = cl.iter().map(|c| c.peak_hz).fold(0.0, f64::max);
-        let pf = cl.iter().map(|c| c.peak_force).fold(0.0, f64::max);
-        let ok = stiff.abs() <= 0.03
-            && len.abs() <= 0.05
-            && env_max <= 0.05
-            && nz <= 0.10
-            && nx <= 0.10
-            && ph <= 3.0
-            && pf <= 0.10;
+        let a = size_agreement(&tire, &reference, n, m)?;
+        let (stiff, len) = (a.stiffness_rel, a.contact_length_rel);
+        let rs = a.at_preload;
+        let env_max = a.envelop_max();
+        let nz = a.cleat_max(|c| c.nrmse_fz);
+        let nx = a.cleat_max(|c| c.nrmse_fx);
+        let ph = a.cleat_max(|c| c.peak_hz);
+        let pf = a.cleat_max(|c| c.peak_force);
+        let ok = a.within();
+        let cl = &a.cleat;
         t.row(vec![
             format!("{n}:{m}"),
             format!("{:+.1} %", 100.0 * stiff),
@@ -220,7 +332,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             "n": n, "m": m,
             "static": {"stiffness_rel": stiff, "contact_length_rel": len, "reduced_stiffness_n_m": rs.stiffness, "full_stiffness_n_m": fs.stiffness,
                 "reduced_contact_length_m": rs.contact_length, "full_contact_length_m": fs.contact_length},
-            "envelop_max_ratio_diff": PRELOADS.iter().zip(&env).map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
+            "envelop_max_ratio_diff": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
             "cleat": cl.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force})).collect::<Vec<Value>>(),
             "within_thresholds": ok,
         }));

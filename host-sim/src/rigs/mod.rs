@@ -107,9 +107,18 @@ pub fn write_csv(path: &Path, rig: &str, runs: &[(String, &History)]) -> Result<
     crate::plot::write_atomic(path, &text)
 }
 
-/// A progress bar on stderr (hidden when stderr is not a terminal).
+/// When set, [`progress`] hands out hidden bars: a caller that draws its own progress (the
+/// demo's bar per stage) sets it so that the rigs' bars do not draw over it.
+pub static QUIET_PROGRESS: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// A progress bar on stderr (hidden when stderr is not a terminal, or with
+/// [`QUIET_PROGRESS`] set).
 #[must_use]
 pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
+    if QUIET_PROGRESS.load(std::sync::atomic::Ordering::Relaxed) {
+        return indicatif::ProgressBar::hidden();
+    }
     let pb = indicatif::ProgressBar::new(len);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "{msg:>12} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",

@@ -352,19 +352,21 @@ pub fn run(args: &ModalArgs) -> Result<()> {
     Ok(())
 }
 
-/// The reduced model's modal rig: the frequencies of its discrete transition matrix (no
-/// contact), each against the consistent ring formula or Eq. 8.
-fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
-    let su = super::reduced::setup(&args.rig)?;
-    let (n_modes, m) = su.model.size();
-    let ring = Ring::new(su.tire.ring.coefficients(), Formulation::Consistent)
-        .map_err(|e| Error::Model(e.to_string()))?;
-    out.human(&format!(
-        "modal rig, {} ({}): reduced model, N = {n_modes}, M = {m}, {} Hz; frequencies of the discrete transition matrix, fixed spindle, no contact",
-        su.tire.name, su.tire.file, args.rig.rate_hz
-    ));
-    let spin = hz_to_rad_s(args.spin_hz);
-    let max = (args.max_wave_number as usize).min(n_modes);
+/// The reduced model's modes: the frequencies of its discrete transition matrix (no contact)
+/// at `spin_hz`, torsion (non-rotating only) and n = 1..=max, each beside the consistent ring
+/// formula (non-rotating) or Eq. 8 (rotating, both branches).
+///
+/// # Errors
+/// A spin past the critical speed of Eq. 8.
+pub fn reduced_results(
+    su: &super::reduced::ReducedSetup,
+    ring: &Ring,
+    spin_hz: f64,
+    max_wave_number: u32,
+) -> Result<Vec<ModalResult>> {
+    let (n_modes, _) = su.model.size();
+    let spin = hz_to_rad_s(spin_hz);
+    let max = (max_wave_number as usize).min(n_modes);
     let mut results = Vec::new();
     if spin == 0.0 {
         results.push(ModalResult {
@@ -388,7 +390,7 @@ fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
                 damping_ratio: None,
             });
         } else {
-            let b = dispersion::fixed_frame(&ring, n as f64, spin)
+            let b = dispersion::fixed_frame(ring, n as f64, spin)
                 .map_err(|e| Error::Model(e.to_string()))?;
             results.push(ModalResult {
                 wave_number: n as u32,
@@ -406,6 +408,21 @@ fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
             });
         }
     }
+    Ok(results)
+}
+
+/// The reduced model's modal rig: the frequencies of its discrete transition matrix (no
+/// contact), each against the consistent ring formula or Eq. 8.
+fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
+    let su = super::reduced::setup(&args.rig)?;
+    let (n_modes, m) = su.model.size();
+    let ring = Ring::new(su.tire.ring.coefficients(), Formulation::Consistent)
+        .map_err(|e| Error::Model(e.to_string()))?;
+    out.human(&format!(
+        "modal rig, {} ({}): reduced model, N = {n_modes}, M = {m}, {} Hz; frequencies of the discrete transition matrix, fixed spindle, no contact",
+        su.tire.name, su.tire.file, args.rig.rate_hz
+    ));
+    let results = reduced_results(&su, &ring, args.spin_hz, args.max_wave_number)?;
     let mut t = Table::new(&[
         "n",
         "branch",
