@@ -240,7 +240,7 @@ pub fn cleat_figures(
 }
 
 /// The step-time histogram of each core (share of the steps per 0.1 us bin, up to the
-/// p99.99), and its CSV.
+/// p99.9), and its CSV (every non-empty bin).
 ///
 /// # Errors
 /// A write error.
@@ -252,22 +252,30 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
     );
     for c in cores {
         let total = c.steps.len().max(1) as f64;
-        let top = c.steps.value_at_quantile(0.9999);
-        let mut pts = Vec::new();
-        let mut lo = c.steps.min() / BIN_NS * BIN_NS;
-        while lo <= top {
-            let n = c.steps.count_between(lo, lo + BIN_NS - 1);
-            pts.push((
-                (lo as f64 + 0.5 * BIN_NS as f64) / 1e3,
-                100.0 * n as f64 / total,
-            ));
+        let top = c.steps.value_at_quantile(0.999) / BIN_NS;
+        // Each recorded HDR bucket counted once, in the bin of its highest equivalent value.
+        let mut bins = std::collections::BTreeMap::<u64, u64>::new();
+        for v in c.steps.iter_recorded() {
+            *bins.entry(v.value_iterated_to() / BIN_NS).or_default() += v.count_at_value();
+        }
+        let first = bins.keys().next().copied().unwrap_or(0);
+        // The figure runs to the p99.9; the CSV holds every non-empty bin up to the maximum.
+        let pts: Vec<(f64, f64)> = (first..=top)
+            .map(|b| {
+                let n = bins.get(&b).copied().unwrap_or(0);
+                (
+                    ((b * BIN_NS) as f64 + 0.5 * BIN_NS as f64) / 1e3,
+                    100.0 * n as f64 / total,
+                )
+            })
+            .collect();
+        for (b, n) in &bins {
             csv.push_str(&format!(
                 "{},{:.1},{:.1},{n}\n",
                 c.core,
-                lo as f64 / 1e3,
-                (lo + BIN_NS) as f64 / 1e3
+                (b * BIN_NS) as f64 / 1e3,
+                ((b + 1) * BIN_NS) as f64 / 1e3
             ));
-            lo += BIN_NS;
         }
         series.push(Series::new(
             format!(
@@ -287,7 +295,7 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
         &ctx.path(file),
         &Chart {
             title: title.into(),
-            x_label: "step time per tire (us), bins of 0.1 us, up to the p99.99".into(),
+            x_label: "step time per tire (us), bins of 0.1 us, up to the p99.9 of each core".into(),
             y_label: "share of the steps (%)".into(),
             series,
         },
