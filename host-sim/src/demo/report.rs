@@ -98,9 +98,9 @@ pub fn html(
         super::config::DEFAULT_SIZE.0,
         super::config::DEFAULT_SIZE.1,
     );
-    let _ = write!(
+    let _ = writeln!(
         h,
-        "<p class=\"banner {}\">{} of {} stages ran; {} of {} checks pass, {} fail.</p>\n",
+        "<p class=\"banner {}\">{} of {} stages ran; {} of {} checks pass, {} fail.</p>",
         if failed_stages == 0 && failed_checks == 0 {
             "ok"
         } else {
@@ -112,21 +112,62 @@ pub fn html(
         ctx.checks.len(),
         failed_checks
     );
-    h.push_str("<h2 id=\"stages\">Stages</h2>\n<table><tr><th>#</th><th>stage</th><th>what</th><th>status</th><th>time (s)</th><th>error</th></tr>\n");
+    h.push_str("<h2 id=\"stages\">Stages</h2>\n<table><tr><th>#</th><th>stage</th><th>what</th><th>status</th><th>time (s)</th><th>checks pass / fail</th><th>error</th></tr>\n");
     for (i, s) in stages.iter().enumerate() {
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td class=\"num\">{:.1}</td><td>{}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td class=\"num\">{:.1}</td><td class=\"num\">{} / {}</td><td>{}</td></tr>",
             i + 1,
             escape(&s.name),
             escape(&s.title),
             if s.error.is_none() { "pass" } else { "fail" },
             if s.error.is_none() { "ok" } else { "FAILED" },
             s.seconds,
+            ctx.checks
+                .iter()
+                .filter(|c| c.stage == s.name && c.pass)
+                .count(),
+            ctx.checks
+                .iter()
+                .filter(|c| c.stage == s.name && !c.pass)
+                .count(),
             escape(s.error.as_deref().unwrap_or(""))
         );
     }
     h.push_str("</table>\n");
+    h.push_str("<h2 id=\"findings\">Failed checks</h2>\n");
+    if failed_checks == 0 {
+        h.push_str("<p>None.</p>\n");
+    } else {
+        h.push_str("<p>Each is reported as measured; the full table is <a href=\"#checks\">below the figures</a>.</p>\n<ul>\n");
+        for c in ctx.checks.iter().filter(|c| !c.pass) {
+            let _ = writeln!(
+                h,
+                "<li>{}: {} = {}, threshold {}</li>",
+                escape(&c.stage),
+                escape(&c.quantity),
+                value_cell(c.value, &c.unit),
+                escape(&c.threshold_text)
+            );
+        }
+        h.push_str("</ul>\n");
+    }
+    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
+    for f in &ctx.figures {
+        let path = ctx.path(&f.file);
+        let svg = std::fs::read_to_string(&path).map_err(|source| Error::Read { path, source })?;
+        let start = svg.find("<svg").unwrap_or(0);
+        let _ = write!(
+            h,
+            "<figure id=\"{}\">\n{}\n<figcaption><b>{}</b> ({}, stage {}). {}</figcaption></figure>\n",
+            anchor(&f.file),
+            &svg[start..],
+            escape(&f.title),
+            escape(&f.file),
+            escape(&f.stage),
+            escape(&f.caption)
+        );
+    }
     h.push_str("<h2 id=\"checks\">Checks</h2>\n<p>Every value below is computed in this run; the thresholds and the paper's numbers are the only constants. A failed check is a finding, reported as measured.</p>\n<table><tr><th>stage</th><th>quantity</th><th>model</th><th>value</th><th>paper</th><th>threshold</th><th>result</th><th>figure</th></tr>\n");
     for c in &ctx.checks {
         let fig = if c.figure == "compare-table" {
@@ -182,22 +223,6 @@ pub fn html(
         t.peak_hz,
         100.0 * t.peak_force
     );
-    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
-    for f in &ctx.figures {
-        let path = ctx.path(&f.file);
-        let svg = std::fs::read_to_string(&path).map_err(|source| Error::Read { path, source })?;
-        let start = svg.find("<svg").unwrap_or(0);
-        let _ = write!(
-            h,
-            "<figure id=\"{}\">\n{}\n<figcaption><b>{}</b> ({}, stage {}). {}</figcaption></figure>\n",
-            anchor(&f.file),
-            &svg[start..],
-            escape(&f.title),
-            escape(&f.file),
-            escape(&f.stage),
-            escape(&f.caption)
-        );
-    }
     h.push_str("<h2 id=\"files\">Files in this folder</h2>\n<ul>\n");
     for f in ctx.figures.iter().map(|f| &f.file).chain(&ctx.csv) {
         let _ = writeln!(h, "<li><code>{}</code></li>", escape(f));

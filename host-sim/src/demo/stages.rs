@@ -859,9 +859,8 @@ pub fn cleat(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
                 tolerance: 3.0,
             },
         );
-        if model == "full" {
-            if let Some(r) = rigid {
-                checks.add(
+        if let (true, Some(r)) = (model == "full", rigid) {
+            checks.add(
                     Row {
                         key: "full.fx_peak_against_eq22_hz",
                         figure: fig_spec,
@@ -877,7 +876,6 @@ pub fn cleat(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
                         tolerance: 2.0,
                     },
                 );
-            }
         }
         let fade = amplitude_at(&a45.fz_spectrum, fz) / amplitude_at(&a30.fz_spectrum, fz);
         checks.add(
