@@ -1,0 +1,129 @@
+//! Stage 6: the reduced model against the full model at each size (`ringtire compare`).
+
+use super::*;
+
+/// Stage 6: `ringtire compare` at each size, against the full model's runs of the static,
+/// envelopment and cleat stages.
+///
+/// # Errors
+/// A missing full-model result (its stage failed), setup errors of the reduced model.
+#[allow(clippy::too_many_lines)]
+pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
+    let tire = ctx.tire()?.clone();
+    let cfg = ctx.config.clone();
+    let sh = &ctx.shared;
+    let (Some(fs), Some(fenv), Some(fcl), Some(geom)) = (
+        sh.full_static.as_ref(),
+        sh.full_envelop.as_ref(),
+        sh.full_cleat.as_ref(),
+        sh.geometry,
+    ) else {
+        return Err(Error::Model(
+            "compare needs the full model's static, envelopment and cleat results; a stage before it failed".into(),
+        ));
+    };
+    pb.set_length(cfg.sizes.len() as u64);
+    let reference = FullReference {
+        at_preload: fs,
+        envelop: fenv,
+        cleat: fcl,
+        unloaded_radius: geom.0,
+        max_deflection: geom.1,
+    };
+    let mut all = Vec::new();
+    for &(n, m) in &cfg.sizes {
+        pb.set_message(format!("compare {n}:{m}"));
+        all.push(compare::size_agreement(&tire, &reference, n, m)?);
+        pb.inc(1);
+    }
+    let t = THRESHOLDS;
+    let mut checks = Checks::new("compare");
+    for a in &all {
+        let (n, m) = a.size;
+        let def = a.size == DEFAULT_SIZE;
+        let fig = |f: &'static str| if def { f } else { "compare-table" };
+        let model = "reduced vs full";
+        let mut add = |key: &str, figure: &str, what: &str, unit: &str, value: f64, limit: f64| {
+            checks.add(
+                Row {
+                    key: &format!("{n}x{m}.{key}"),
+                    figure,
+                    quantity: format!("{n}:{m}: {what}"),
+                    model,
+                    unit,
+                    paper: None,
+                },
+                value,
+                Threshold::AtMost { limit },
+            );
+        };
+        add(
+            "stiffness_percent",
+            fig("fig-static.svg"),
+            "|vertical stiffness difference| at 4450 N",
+            "%",
+            100.0 * a.stiffness_rel.abs(),
+            100.0 * t.stiffness,
+        );
+        add(
+            "contact_length_percent",
+            fig("fig-static.svg"),
+            "|contact length difference| at 4450 N",
+            "%",
+            100.0 * a.contact_length_rel.abs(),
+            100.0 * t.contact_length,
+        );
+        add(
+            "envelop_max_diff",
+            fig("fig11-envelopment-ratio.svg"),
+            "largest difference of the normalised envelopment curves",
+            "",
+            a.envelop_max(),
+            t.envelop,
+        );
+        add(
+            "nrmse_fz_percent",
+            fig("fig13-cleat-fz-30kmh.svg"),
+            "largest cleat NRMSE of Fz over the speeds",
+            "%",
+            100.0 * a.cleat_max(|c| c.nrmse_fz),
+            100.0 * t.nrmse,
+        );
+        add(
+            "nrmse_fx_percent",
+            fig("fig14-cleat-fx-30kmh.svg"),
+            "largest cleat NRMSE of Fx over the speeds",
+            "%",
+            100.0 * a.cleat_max(|c| c.nrmse_fx),
+            100.0 * t.nrmse,
+        );
+        add(
+            "peak_hz",
+            fig("fig17-peaks.svg"),
+            "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest",
+            "Hz",
+            a.cleat_max(|c| c.peak_hz),
+            t.peak_hz,
+        );
+        add(
+            "peak_force_percent",
+            fig("fig13-cleat-fz-30kmh.svg"),
+            "largest relative difference of the force excursions",
+            "%",
+            100.0 * a.cleat_max(|c| c.peak_force),
+            100.0 * t.peak_force,
+        );
+    }
+    ctx.metrics.insert(
+        "compare".into(),
+        json!(all.iter().map(|a| json!({"n": a.size.0, "m": a.size.1,
+            "stiffness_rel": a.stiffness_rel, "contact_length_rel": a.contact_length_rel,
+            "reduced_stiffness_n_m": a.at_preload.stiffness,
+            "envelop": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<_>>(),
+            "cleat": a.cleat.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force})).collect::<Vec<_>>(),
+            "within_thresholds": a.within()})).collect::<Vec<_>>()),
+    );
+    ctx.compare_sizes = all;
+    ctx.checks.extend(checks.rows);
+    Ok(())
+}
