@@ -58,7 +58,7 @@ pub enum Command {
 /// Runs the identification (Table 2), the modal rig, static load, quasistatic envelopment,
 /// the cleat runs with waterfall and orbit, `compare` and a short `wcet`, and writes
 /// `report.html` (self-contained), every figure as SVG, every time history as CSV and
-/// `summary.json` to --out.
+/// `summary.json` (and the checks table as `checks.md`) to --out.
 ///
 /// Exit status: 0 when every stage ran (failed checks are reported in the table and in
 /// summary.json, not in the exit status); 1 when a stage failed to run (the report is still

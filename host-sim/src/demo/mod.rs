@@ -4,8 +4,8 @@
 //! modal rig, static load, quasistatic envelopment, the cleat runs, `compare` and a short
 //! `wcet`. Each stage writes its figures (SVG) and time histories (CSV) to the output folder
 //! and adds its rows to the checks table. A stage that fails is recorded with its error and the
-//! others go on; `report.html` and `summary.json` are written at the end in any case. Every
-//! file is written whole (temporary name, then rename).
+//! others go on; `report.html`, `summary.json` and `checks.md` are written at the end in any
+//! case. Every file is written whole (temporary name, then rename).
 
 pub mod checks;
 pub mod config;
@@ -216,6 +216,10 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&doc)
         .map_err(|e| Error::Model(format!("summary.json: {e}")))?;
     crate::plot::write_atomic(&ctx.path("summary.json"), &json)?;
+    crate::plot::write_atomic(
+        &ctx.path("checks.md"),
+        &summary::markdown(&ctx, &records, total),
+    )?;
     let html = report::html(&ctx, &records, args, total)?;
     crate::plot::write_atomic(&ctx.path("report.html"), &html)?;
     let failed: Vec<&str> = records

@@ -227,7 +227,7 @@ pub fn html(
     for f in ctx.figures.iter().map(|f| &f.file).chain(&ctx.csv) {
         let _ = writeln!(h, "<li><code>{}</code></li>", escape(f));
     }
-    h.push_str("<li><code>summary.json</code>: every metric of the checks table, the stages and each stage's results</li>\n</ul>\n</body></html>\n");
+    h.push_str("<li><code>summary.json</code>: every metric of the checks table, the stages and each stage's results</li>\n<li><code>checks.md</code>: the checks table as Markdown</li>\n</ul>\n</body></html>\n");
     Ok(h)
 }
 

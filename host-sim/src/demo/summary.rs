@@ -54,6 +54,43 @@ pub fn document(ctx: &Context, stages: &[StageRecord], args: &DemoArgs, total_s:
     })
 }
 
+/// The checks table as Markdown (`checks.md`), for the README.
+#[must_use]
+pub fn markdown(ctx: &Context, stages: &[StageRecord], total_s: f64) -> String {
+    use super::checks::num;
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut m = String::new();
+    let failed = ctx.checks.iter().filter(|c| !c.pass).count();
+    m.push_str(&format!(
+        "{} of {} checks pass, {failed} fail; {} of {} stages ran in {total_s:.1} s ({} run).\n\n",
+        ctx.checks.len() - failed,
+        ctx.checks.len(),
+        stages.iter().filter(|s| s.error.is_none()).count(),
+        stages.len(),
+        if ctx.config.quick { "--quick" } else { "full" }
+    ));
+    m.push_str(
+        "| stage | quantity | value | paper | threshold | result |\n|---|---|---|---|---|---|\n",
+    );
+    for c in &ctx.checks {
+        let unit = if c.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", c.unit)
+        };
+        m.push_str(&format!(
+            "| {} | {} | {}{unit} | {} | {} | {} |\n",
+            c.stage,
+            cell(&c.quantity),
+            num(c.value),
+            c.paper.map_or("-".into(), |p| format!("{}{unit}", num(p))),
+            cell(&c.threshold_text),
+            if c.pass { "pass" } else { "**FAIL**" }
+        ));
+    }
+    m
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
