@@ -50,20 +50,20 @@ pub enum Command {
     /// Worst-case step time of the reduced model on 2 cores, as a HIL rig runs it.
     Wcet(WcetArgs),
     /// The validation report: every stage on the bundled tire, figures, CSV, checks table.
+    ///
+    /// Runs the identification (Table 2), the modal rig, static load, quasistatic envelopment,
+    /// the cleat runs with waterfall and orbit, `compare` and a short `wcet`, and writes
+    /// `report.html` (self-contained), every figure as SVG, every time history as CSV,
+    /// `summary.json` and `checks.md` to --out.
+    ///
+    /// Exit status: 0 when every stage ran (failed checks are reported in the table and in
+    /// summary.json, not in the exit status); 1 when a stage failed to run (the report is still
+    /// written, with that stage marked failed and its error); with --strict, 2 when every stage
+    /// ran but a check failed.
     Demo(DemoArgs),
 }
 
-/// `ringtire demo`.
-///
-/// Runs the identification (Table 2), the modal rig, static load, quasistatic envelopment,
-/// the cleat runs with waterfall and orbit, `compare` and a short `wcet`, and writes
-/// `report.html` (self-contained), every figure as SVG, every time history as CSV and
-/// `summary.json` (and the checks table as `checks.md`) to --out.
-///
-/// Exit status: 0 when every stage ran (failed checks are reported in the table and in
-/// summary.json, not in the exit status); 1 when a stage failed to run (the report is still
-/// written, with that stage marked failed and its error); with --strict, 2 when every stage ran
-/// but a check failed.
+/// `ringtire demo` (see [`Command::Demo`]).
 #[derive(Debug, Args)]
 pub struct DemoArgs {
     /// Output folder (created if missing).
