@@ -29,6 +29,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Drawing style.
     pub style: Style,
+    /// Index into the palette; `None`: the series' position in the chart.
+    pub color: Option<usize>,
 }
 
 impl Series {
@@ -38,7 +40,16 @@ impl Series {
             name: name.into(),
             points,
             style,
+            color: None,
         }
+    }
+
+    /// The same series drawn in palette colour `index` (e.g. to pair a solid and a dashed
+    /// series of the same case).
+    #[must_use]
+    pub fn with_color(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
     }
 }
 
@@ -173,7 +184,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
             .draw()
             .map_err(draw_err)?;
         for (i, s) in chart.series.iter().enumerate() {
-            let col = color(i);
+            let col = color(s.color.unwrap_or(i));
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()

@@ -87,32 +87,38 @@ pub fn cleat_figures(
                         "Fz, full model",
                         band(&af.fz_spectrum, 0.0, 150.0),
                         Style::Line,
-                    ),
+                    )
+                    .with_color(0),
                     Series::new(
                         "Fx, full model",
                         band(&af.fx_spectrum, 0.0, 150.0),
                         Style::Line,
-                    ),
+                    )
+                    .with_color(1),
                     Series::new(
                         format!("Fz, {red}"),
                         band(&ar.fz_spectrum, 0.0, 150.0),
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(0),
                     Series::new(
                         format!("Fx, {red}"),
                         band(&ar.fx_spectrum, 0.0, 150.0),
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(1),
                     Series::new(
                         "paper: Fz peak 68 Hz",
                         vec![(68.0, 0.0), (68.0, ymax)],
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(0),
                     Series::new(
                         "paper: Fx peak 28 Hz",
                         vec![(28.0, 0.0), (28.0, ymax)],
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(1),
                 ],
             },
         )?;
@@ -191,22 +197,26 @@ pub fn cleat_figures(
                     "Fz, full model",
                     peak_series(full, true),
                     Style::LineMarkers,
-                ),
+                )
+                .with_color(0),
                 Series::new(
                     "Fx, full model",
                     peak_series(full, false),
                     Style::LineMarkers,
-                ),
+                )
+                .with_color(1),
                 Series::new(
                     format!("Fz, {red}"),
                     peak_series(reduced, true),
                     Style::Dashed,
-                ),
+                )
+                .with_color(0),
                 Series::new(
                     format!("Fx, {red}"),
                     peak_series(reduced, false),
                     Style::Dashed,
-                ),
+                )
+                .with_color(1),
                 Series::new(
                     "paper: 68 Hz Fz and 28 Hz Fx at 30 km/h, 76 Hz at 45 km/h",
                     vec![(30.0, 68.0), (30.0, 28.0), (45.0, 76.0)],
@@ -239,8 +249,8 @@ pub fn cleat_figures(
     Ok(())
 }
 
-/// The step-time histogram of each core (share of the steps per 0.1 us bin, up to the
-/// p99.9), and its CSV (every non-empty bin).
+/// The step-time histogram of each core (share of the steps per 0.1 us bin, up to twice the
+/// p99), and its CSV (every non-empty bin).
 ///
 /// # Errors
 /// A write error.
@@ -252,14 +262,15 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
     );
     for c in cores {
         let total = c.steps.len().max(1) as f64;
-        let top = c.steps.value_at_quantile(0.999) / BIN_NS;
+        let top = 2 * c.steps.value_at_quantile(0.99) / BIN_NS;
         // Each recorded HDR bucket counted once, in the bin of its highest equivalent value.
         let mut bins = std::collections::BTreeMap::<u64, u64>::new();
         for v in c.steps.iter_recorded() {
             *bins.entry(v.value_iterated_to() / BIN_NS).or_default() += v.count_at_value();
         }
         let first = bins.keys().next().copied().unwrap_or(0);
-        // The figure runs to the p99.9; the CSV holds every non-empty bin up to the maximum.
+        // The figure runs to twice the p99 (the tail is in the legend); the CSV holds every
+        // non-empty bin up to the maximum.
         let pts: Vec<(f64, f64)> = (first..=top)
             .map(|b| {
                 let n = bins.get(&b).copied().unwrap_or(0);
@@ -279,11 +290,12 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
         }
         series.push(Series::new(
             format!(
-                "core {} ({} tires): median {:.2} us, p99 {:.2} us, max {:.1} us",
+                "core {} ({} tires): median {:.2}, p99 {:.2}, p99.9 {:.2}, max {:.1} us",
                 c.core,
                 c.tires,
                 c.steps.value_at_quantile(0.5) as f64 / 1e3,
                 c.steps.value_at_quantile(0.99) as f64 / 1e3,
+                c.steps.value_at_quantile(0.999) as f64 / 1e3,
                 c.steps.max() as f64 / 1e3
             ),
             pts,
@@ -295,7 +307,8 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
         &ctx.path(file),
         &Chart {
             title: title.into(),
-            x_label: "step time per tire (us), bins of 0.1 us, up to the p99.9 of each core".into(),
+            x_label: "step time per tire (us), bins of 0.1 us, up to twice the p99 of each core"
+                .into(),
             y_label: "share of the steps (%)".into(),
             series,
         },

@@ -113,17 +113,20 @@ pub fn envelopment(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
                 Style::Dashed,
             ),
         ] {
-            for e in curves.iter() {
+            for (j, e) in curves.iter().enumerate() {
                 let y: Vec<f64> = if k == 0 {
                     e.fz.clone()
                 } else {
                     e.smoothed_ratio(3e-3)
                 };
-                s.push(Series::new(
-                    format!("{:.0} N, {name}", e.preload),
-                    e.x.iter().map(|x| x * 1e3).zip(y).collect(),
-                    style,
-                ));
+                s.push(
+                    Series::new(
+                        format!("{:.0} N, {name}", e.preload),
+                        e.x.iter().map(|x| x * 1e3).zip(y).collect(),
+                        style,
+                    )
+                    .with_color(j),
+                );
             }
         }
         s
