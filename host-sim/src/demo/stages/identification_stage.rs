@@ -70,12 +70,12 @@ pub fn identification(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
                 .into(),
             model: "identification",
             unit: "Hz",
-            paper: Some(PAPER_RMS_5_NO_CB),
+            paper: None,
         },
         five.rms_error_all_hz,
         Threshold::Near {
-            target: PAPER_RMS_5_NO_CB,
-            target_name: "the paper, to its 2 decimals".into(),
+            target: READING_RMS_5_NO_CB,
+            target_name: "ring-model.md, to its 2 decimals".into(),
             tolerance: 0.005,
         },
     );

@@ -55,9 +55,9 @@ const PRELOAD: f64 = 4450.0;
 /// The orbit band (Fig. 18), Hz.
 const ORBIT_BAND: (f64, f64) = (60.0, 80.0);
 
-/// The paper's RMS error of the five-mode fit without cB over the five measured modes, Hz
-/// (ring-model.md, "Identification from modal data").
-const PAPER_RMS_5_NO_CB: f64 = 1.18;
+/// The RMS error of the five-mode fit without cB (paper formulation) over the five measured
+/// modes, Hz, as ring-model.md's reading gives it ("The finding"); the paper prints no number.
+const READING_RMS_5_NO_CB: f64 = 1.18;
 
 fn model_error(e: impl std::fmt::Display) -> Error {
     Error::Model(e.to_string())
