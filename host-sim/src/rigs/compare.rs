@@ -21,6 +21,8 @@ use serde_json::{Value, json};
 
 /// The five preloads of the paper's envelopment tests (Figs. 10, 11), N.
 pub const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
+/// The cleat speeds of the agreement metrics, km/h (`ringtire compare`'s default).
+pub const SPEEDS_KMH: [f64; 5] = [20.0, 30.0, 40.0, 45.0, 60.0];
 const WINDOW: (f64, f64) = (-0.1, 0.5);
 
 /// Cleat agreement at one speed.

@@ -23,10 +23,22 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         ));
     };
     pb.set_length(cfg.sizes.len() as u64);
+    // The agreement is judged at the speeds `ringtire compare` uses (the reduced-model issue's
+    // 20, 30, 40, 45 and 60 km/h), those of them this run has; the cleat stage's other speeds
+    // are for the waterfall.
+    let judged: Vec<_> = fcl
+        .iter()
+        .filter(|r| {
+            compare::SPEEDS_KMH
+                .iter()
+                .any(|v| (r.speed * 3.6 - v).abs() < 1e-6)
+        })
+        .cloned()
+        .collect();
     let reference = FullReference {
         at_preload: fs,
         envelop: fenv,
-        cleat: fcl,
+        cleat: &judged,
         unloaded_radius: geom.0,
         max_deflection: geom.1,
     };
@@ -84,7 +96,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         add(
             "nrmse_fz_percent",
             fig("fig13-cleat-fz-30kmh.svg"),
-            "largest cleat NRMSE of Fz over the speeds",
+            "largest cleat NRMSE of Fz at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.nrmse_fz),
             100.0 * t.nrmse,
@@ -92,7 +104,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         add(
             "nrmse_fx_percent",
             fig("fig14-cleat-fx-30kmh.svg"),
-            "largest cleat NRMSE of Fx over the speeds",
+            "largest cleat NRMSE of Fx at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.nrmse_fx),
             100.0 * t.nrmse,
@@ -100,7 +112,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         add(
             "peak_hz",
             fig("fig17-peaks.svg"),
-            "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest",
+            "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest, at 20, 30, 40, 45, 60 km/h (those run)",
             "Hz",
             a.cleat_max(|c| c.peak_hz),
             t.peak_hz,
@@ -108,7 +120,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         add(
             "peak_force_percent",
             fig("fig13-cleat-fz-30kmh.svg"),
-            "largest relative difference of the force excursions",
+            "largest relative difference of the force excursions, at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.peak_force),
             100.0 * t.peak_force,
