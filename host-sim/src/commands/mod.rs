@@ -32,5 +32,6 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Compare(a) => crate::rigs::compare::run(a),
         Command::Wcet(a) => crate::wcet::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Demo(a) => crate::demo::run(a),
     }
 }
