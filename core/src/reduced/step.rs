@@ -82,7 +82,8 @@ pub struct Output<T> {
     pub fz: T,
     /// Moment the tire applies to the wheel about +y, N·m.
     pub my: T,
-    /// Contact length, m.
+    /// Contact length, m: the belt arc of the rays that reach the road, over the elements in
+    /// contact (each element's arc split evenly among its [`SUB_RAYS`] rays).
     pub contact_length: T,
     /// Effective rolling radius `ẋ/ω`, m (0 with [`Flags::NO_ROLLING_RADIUS`]).
     pub rolling_radius: T,
@@ -345,36 +346,77 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut qb = [T::ZERO; N];
     let mut q_theta = T::ZERO;
     let mut contacts = 0u32;
+    // Rays of the elements in contact that reach the road: the contact length in rays.
+    let mut contact_rays = 0u32;
     let r = c.r;
     let mu_s = input.friction;
     let road_top = input.road.max_height();
-    // Radial and tangential belt displacement at every element, summed mode by mode along the
+    // The elements that cannot reach the road are found before any sums over the modes: with
+    // |w| <= bw and |v| <= bv (the sums of the modes' |amplitudes|), element j's belt point lies
+    // at least at pc_z + R·er_z − bw·|er_z| − bv·|er_x|, and its rays start at most half an
+    // element's arc × |er_x| lower still. Those that stay above the road's highest point by
+    // more than the tread are the two ends of the window; they keep no shear.
+    let (mut bw, mut bv) = (T::ZERO, T::ZERO);
+    for k in 0..N {
+        let m = ra[k].abs() + rb[k].abs();
+        bw += m;
+        bv += m * c.inv_n[k];
+    }
+    let half_arc = c.arc * T::from_f64(0.5);
+    let rotated = |e: [T; 2]| [e[0] * cd + e[1] * sd, e[1] * cd - e[0] * sd];
+    let may_reach = |e: [T; 2]| {
+        let er = rotated(e);
+        pc[1] + r * er[1] - bw * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread <= road_top
+    };
+    let mut j0 = M;
+    for (j, e) in c.er.iter().enumerate() {
+        if may_reach(*e) {
+            j0 = j;
+            break;
+        }
+    }
+    let mut j1 = j0;
+    for (j, e) in c.er.iter().enumerate().rev() {
+        if j < j0 {
+            break;
+        }
+        if may_reach(*e) {
+            j1 = j + 1;
+            break;
+        }
+    }
+    // Radial and tangential belt displacement at those elements, summed mode by mode along the
     // tables' rows (contiguous, so the element loop vectorises where the target can):
     // w_j = Σ a'cos nφ_j + b'sin nφ_j, v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n.
     let mut wj = [T::ZERO; M];
     let mut vj = [T::ZERO; M];
+    let j1 = j1.min(M);
+    let j0 = j0.min(j1);
     for k in 0..N {
         let (ak, bk) = (ra[k], rb[k]);
         let (an, bn) = (ak * c.inv_n[k], bk * c.inv_n[k]);
         let (csk, snk) = (&c.cs[k], &c.sn[k]);
-        for j in 0..M {
+        for j in j0..j1 {
             wj[j] += ak * csk[j] + bk * snk[j];
             vj[j] += bn * csk[j] - an * snk[j];
         }
     }
     for j in 0..M {
+        if j < j0 || j >= j1 {
+            s.shear[j] = T::ZERO;
+            continue;
+        }
         // Position first: an element whose tread cannot reach the road's highest point is
         // skipped before its slope and velocity are summed.
         let (w, v) = (wj[j], vj[j]);
-        let er0 = c.er[j];
-        let er = [er0[0] * cd + er0[1] * sd, er0[1] * cd - er0[0] * sd];
+        let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
         let rw = r + w;
         let p = [
             pc[0] + rw * er[0] + v * et[0],
             pc[1] + rw * er[1] + v * et[1],
         ];
-        if p[1] - c.tread > road_top {
+        if p[1] - c.tread - half_arc * er[0].abs() > road_top {
             s.shear[j] = T::ZERO;
             continue;
         }
@@ -447,6 +489,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             continue;
         }
         contacts += 1;
+        contact_rays += hits;
         let slide = vel[0] * tan[0] + vel[1] * tan[1];
         let u = s.shear[j];
         let trial = c.ks * u + c.csh * slide;
@@ -584,7 +627,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         fx,
         fz,
         my,
-        contact_length: c.arc * T::from_u32(contacts),
+        contact_length: c.arc * T::from_u32(contact_rays) * T::from_f64(1.0 / SUB_RAYS as f64),
         rolling_radius,
         spin: spin_next,
         flags: Flags(flags),
