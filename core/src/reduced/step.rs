@@ -173,28 +173,39 @@ pub const SUB_RAYS: usize = 2 * SUB_HALF + 1;
 /// Rays on each side of an element's centre ray.
 const SUB_HALF: usize = 4;
 
+/// Distance along the ray `p + s·n` (0 <= s <= len) to the plane z = 0, if the ray reaches it.
+#[inline]
+fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
+    if tip[1] > T::ZERO {
+        return None;
+    }
+    if p[1] <= T::ZERO {
+        return Some(T::ZERO);
+    }
+    Some(len * p[1] / (p[1] - tip[1]))
+}
+
 /// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
+/// `flat`: the caller knows the road is the plane z = 0 under the whole ray.
 #[inline]
 fn ray_distance<T: Float, R: RoadProfile<T> + ?Sized>(
     road: &R,
+    flat: bool,
     p: [T; 2],
     n: [T; 2],
     len: T,
 ) -> Option<T> {
     let tip = [p[0] + len * n[0], p[1] + len * n[1]];
+    if flat {
+        return flat_ray_distance(p, tip, len);
+    }
     let (x0, x1) = if p[0] < tip[0] {
         (p[0], tip[0])
     } else {
         (tip[0], p[0])
     };
     if road.flat_over(x0, x1) {
-        if tip[1] > T::ZERO {
-            return None;
-        }
-        if p[1] <= T::ZERO {
-            return Some(T::ZERO);
-        }
-        return Some(len * p[1] / (p[1] - tip[1]));
+        return flat_ray_distance(p, tip, len);
     }
     if tip[1] > road.max_height() && p[1] > road.max_height() {
         return None;
@@ -442,7 +453,11 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // kε come from powers of (cos ε, sin ε): no trigonometry.
         let mut hits = 0u32;
         let mut compression = T::ZERO;
-        if let Some(d) = ray_distance(input.road, p, nrm, c.tread) {
+        // One question to the road for the whole element: its rays start within half an arc
+        // of the centre point and are a tread long, so they all lie within this span.
+        let span = half_arc + c.tread;
+        let flat = input.road.flat_over(p[0] - span, p[0] + span);
+        if let Some(d) = ray_distance(input.road, flat, p, nrm, c.tread) {
             compression = c.tread - d;
             hits += 1;
         }
@@ -463,7 +478,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                     pc[1] + rws * ers[1] + v * ets[1],
                 ];
                 let ns = [nrm[0] * ce + nrm[1] * sk, nrm[1] * ce - nrm[0] * sk];
-                if let Some(d) = ray_distance(input.road, ps, ns, c.tread) {
+                if let Some(d) = ray_distance(input.road, flat, ps, ns, c.tread) {
                     compression += c.tread - d;
                     hits += 1;
                 }
