@@ -86,7 +86,7 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     /// 1/wheel inertia.
     pub(crate) inv_iw: T,
     /// Modal stiffness per unit modal mass `ŵ_n²` (`n = k + 1`), (rad/s)²; the step makes it
-    /// discrete-exact at the current spin ([`discrete_mode`]).
+    /// discrete-exact at the current spin (`discrete_mode`).
     pub(crate) kw: [T; N],
     /// Gyroscopic factor `n(n²−1)/(n²+1)`.
     pub(crate) g: [T; N],
@@ -134,7 +134,7 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     /// Element arc length at the belt, m.
     pub(crate) arc: T,
     /// Spacing of the rays within an element, `ε = Δφ/SUB_RAYS`, rad (see
-    /// [`super::step::SUB_RAYS`]).
+    /// `SUB_RAYS` in `reduced::step`).
     pub(crate) sub_angle: T,
     /// `cos ε`.
     pub(crate) sub_cos: T,
@@ -307,7 +307,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
     /// Builds and checks the coefficients for a step rate (Hz).
     ///
     /// The step makes each mode's free vibration discrete-exact at the current spin (see
-    /// [`discrete_mode`]); the torsion stiffness is prewarped, `k = ((2/dt)·sin(ŵ·dt/2))²`. The discrete system is then
+    /// `discrete_mode`); the torsion stiffness is prewarped, `k = ((2/dt)·sin(ŵ·dt/2))²`. The discrete system is then
     /// checked at every spin up to `max_speed/R` (24 steps), free and with every contact
     /// element loaded: each mode's spectral radius must not exceed 1.
     ///
