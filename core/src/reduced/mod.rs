@@ -2,7 +2,7 @@
 //! coefficients. `#![no_std]`, no allocation, bounded loops, generic over `f32` and `f64`.
 //!
 //! The API follows the split of read-only [`Coefficients`], a small `Copy` [`State`] and
-//! [`step`]. `N` (ring modes, n = 1..=N, n = 1 being the translation) and `M` (contact
+//! [`step()`]. `N` (ring modes, n = 1..=N, n = 1 being the translation) and `M` (contact
 //! elements) are const generics, checked when the coefficients are built.
 
 pub mod blob;
