@@ -135,7 +135,7 @@ pub struct CompareArgs {
         long,
         value_name = "KMH,...",
         value_delimiter = ',',
-        default_value = "20,30,40,45,60"
+        default_values_t = crate::rigs::compare::SPEEDS_KMH
     )]
     pub speeds: Vec<f64>,
     /// Print one JSON document on stdout.
