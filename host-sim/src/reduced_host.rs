@@ -15,7 +15,7 @@ pub const FOOTPRINT_HALF_ANGLE: f64 = 0.5;
 /// Damping ratio of the settling coefficients for quasistatic rigs.
 pub const SETTLE_DAMPING: f64 = 0.5;
 /// The (N, M) pairs the host supports.
-pub const SIZES: [(usize, usize); 5] = [(8, 16), (12, 24), (16, 32), (24, 48), (32, 64)];
+pub const SIZES: [(usize, usize); 6] = [(8, 16), (12, 24), (16, 32), (16, 64), (24, 48), (32, 64)];
 
 /// The reduced model's parameters from a tire file (the same data as the full model's).
 ///
@@ -131,6 +131,7 @@ pub fn build(p: &TireParams, rate_hz: f64, n: usize, m: usize) -> Result<Box<dyn
         (16, 32) => make::<16, 32>(p, rate_hz),
         (24, 48) => make::<24, 48>(p, rate_hz),
         (32, 64) => make::<32, 64>(p, rate_hz),
+        (16, 64) => make::<16, 64>(p, rate_hz),
         _ => Err(Error::option(
             "--modes/--elements",
             format!("({n}, {m}) is not a supported size; use one of {SIZES:?}"),

@@ -64,7 +64,14 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
         Coefficients::<f64, N, M>::new(&p, 1_000.0),
         Err(CoefficientError::Unstable { .. })
     ));
-    assert!(Coefficients::<f64, 4, 16>::new(&p, 1_000.0).is_ok());
+    // The default needs 3 kHz; a small model runs at 1 kHz. (4, 16) is refused at any rate: its
+    // residual coupling between elements would not settle (below).
+    assert!(Coefficients::<f64, N, M>::new(&p, 3_000.0).is_ok());
+    assert!(Coefficients::<f64, 6, 12>::new(&p, 1_000.0).is_ok());
+    assert!(matches!(
+        Coefficients::<f64, 4, 16>::new(&p, 1_000.0),
+        Err(CoefficientError::ResidualCoupling(_))
+    ));
     assert!(Coefficients::<f64, N, M>::new(&p, 50_000.0).is_ok());
     let mut bad = p;
     bad.belt_mass = -1.0;
@@ -75,6 +82,16 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
     // Four elements over the ±0.5 rad window are 0.33 rad apart: too coarse for the moving grid.
     match Coefficients::<f64, N, 4>::new(&p, 10_000.0) {
         Err(CoefficientError::ElementSpacing(d)) => assert!((d - 1.0 / 3.0).abs() < 1e-12, "{d}"),
+        other => panic!("{other:?}"),
+    }
+    // Eight modes under a tread three times as stiff: the residual flexibility between the
+    // elements, applied from the previous step's loads, would not settle (the bundled tread
+    // gives a spectral radius of 0.92 at (8, 16)).
+    assert!(Coefficients::<f64, 8, 16>::new(&p, 50_000.0).is_ok());
+    let mut stiff = p;
+    stiff.tread_radial_stiffness *= 3.0;
+    match Coefficients::<f64, 8, 16>::new(&stiff, 50_000.0) {
+        Err(CoefficientError::ResidualCoupling(rho)) => assert!(rho > 0.95 && rho < 3.0, "{rho}"),
         other => panic!("{other:?}"),
     }
 }
@@ -280,4 +297,142 @@ fn f32_tracks_f64() {
         "f32 against f64 over 0.5 s rolling: largest force difference {worst:.3} N of {w0:.0} N"
     );
     assert!(worst < 5e-3 * w0, "{worst} of {w0}");
+}
+
+/// Settles the model on `road` at a fixed spindle (no spin) with the heavily damped settling
+/// coefficients and returns the vertical force.
+fn settle_on<const NN: usize, const MM: usize>(
+    p: &TireParams,
+    road: &dyn ringtire::reduced::RoadProfile<f64>,
+    s: &mut State<f64, NN, MM>,
+    z: f64,
+) -> f64 {
+    let mut settling = *p;
+    settling.damping_ratios = [0.5; 3];
+    let c = Coefficients::<f64, NN, MM>::new(&settling, 10_000.0).unwrap();
+    let input = Input {
+        spindle_position: [0.0, z],
+        spindle_velocity: [0.0; 2],
+        spin: Spin::Speed(0.0),
+        friction: 1.0,
+        road,
+    };
+    let mut fz = 0.0;
+    for _ in 0..6_000 {
+        fz = step(&c, s, &input).fz;
+    }
+    fz
+}
+
+/// The tire standing on a 14 mm square cleat (the envelopment rig's) at the 2670 N preload's
+/// spindle height, against (64, 256), whose modes and elements resolve the cleat directly. The
+/// residual flexibility that couples neighbouring elements (their displacement and slope) makes
+/// the coarse sizes carry nearly the same load: (24, 48) and the default within 2 % (1.6 % and
+/// 1.5 % measured; with each element's residual flexibility on its own, 5.8 % and 2.4 % soft).
+#[test]
+fn a_narrow_cleat_is_carried_as_by_a_fine_model() {
+    fn on_cleat<const NN: usize, const MM: usize>(p: &TireParams, z: f64) -> f64 {
+        let dx = 2.5e-4;
+        let heights: Vec<f64> = (0..=400)
+            .map(|i| {
+                let x = -0.05 + dx * f64::from(i);
+                if x.abs() <= 0.007 { 0.014 } else { 0.0 }
+            })
+            .collect();
+        let cleat = ringtire::reduced::SampledRoad::new(-0.05, dx, &heights).unwrap();
+        let mut s = State::<f64, NN, MM>::rest();
+        settle_on(p, &FlatRoad, &mut s, z);
+        settle_on(p, &cleat, &mut s, z)
+    }
+    let (p, r0) = params();
+    let z = r0 - 0.00942;
+    let fine = on_cleat::<64, 256>(&p, z);
+    assert!(fine > 4_000.0, "{fine}");
+    for (size, f, tol) in [
+        ((24, 48), on_cleat::<24, 48>(&p, z), 0.02),
+        ((N, M), on_cleat::<N, M>(&p, z), 0.02),
+    ] {
+        assert!(
+            (f / fine - 1.0).abs() < tol,
+            "{size:?}: {f:.0} N, (64, 256): {fine:.0} N"
+        );
+    }
+}
+
+/// Free rolling on a flat road: the belt is inextensible and its footprint sticks, so the
+/// effective rolling radius is the belt radius (the full model gives 371.0 mm for R = 371 mm).
+/// The material's speed along the belt is Ω·R also where the belt bends into the footprint:
+/// with the modes' linear kinematics alone it came out 1.2 mm too large.
+#[test]
+fn free_rolling_radius_is_the_belt_radius() {
+    let (p, r0) = params();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let mut s = State::<f64, N, M>::rest();
+    settle(&c, &mut s, r0 - 0.0145, 1);
+    let (v, z) = (30.0 / 3.6, r0 - 0.0145);
+    let mut settling = p;
+    settling.damping_ratios = [0.5; 3];
+    let cs = Coefficients::<f64, N, M>::new(&settling, 10_000.0).unwrap();
+    let mut sum = 0.0;
+    for i in 0..20_000 {
+        let input = Input {
+            spindle_position: [v * f64::from(i) * 1e-4, z],
+            spindle_velocity: [v, 0.0],
+            spin: if i == 0 {
+                Spin::Speed(v / p.belt_radius)
+            } else {
+                Spin::Torque(0.0)
+            },
+            friction: 1.0,
+            road: &FlatRoad,
+        };
+        let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
+        if i >= 10_000 {
+            sum += o.rolling_radius;
+        }
+    }
+    let radius = sum / 10_000.0;
+    assert!(
+        (radius - p.belt_radius).abs() < 0.5e-3,
+        "rolling radius {:.2} mm, belt radius {:.2} mm",
+        radius * 1e3,
+        p.belt_radius * 1e3
+    );
+}
+
+/// Load against deflection on a flat road, 6 to 30 mm, against the full nonlinear model: within
+/// 2 % everywhere (measured 1.0 to 1.3 %). The belt's hoop tension falls under load (by about
+/// ΣF_r/2π at the bottom, plus the sidewall's tangential reaction), which softens the tension
+/// part of every flexible mode; and the bent belt shrinks to keep its length. Without the two the
+/// linear ring was 2.5 to 6.5 % stiffer than the full model over this range.
+#[test]
+fn load_deflection_follows_the_full_model() {
+    use ringtire_host_sim::full::{FullModel, FullParams, ModelOptions};
+    use ringtire_host_sim::reduced_host;
+    use ringtire_host_sim::rigs::{reduced, static_rig};
+    let tire = TireFile::load_or_default(None).unwrap();
+    let fp = FullParams::from_tire(&tire, 128).unwrap();
+    let r0 = fp.unloaded_radius;
+    let mut full = FullModel::new(fp, ModelOptions::default()).unwrap();
+    // The rigs' 2 mm steps: with friction the footprint's shear depends on the path.
+    let pts = static_rig::sweep(&mut full, 2e-3, 10_500.0).unwrap();
+    let p = params_from_tire(&tire).unwrap();
+    let mut model = reduced_host::build(&p, 10_000.0, N, M).unwrap();
+    let mut checked = 0;
+    for q in pts.iter().filter(|q| q.deflection <= 0.0301) {
+        let o = reduced::at_deflection(model.as_mut(), r0, q.deflection);
+        if q.deflection < 0.0059 {
+            continue;
+        }
+        let ratio = o.fz / q.fz;
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "at {:.0} mm: reduced {:.0} N, full {:.0} N",
+            q.deflection * 1e3,
+            o.fz,
+            q.fz
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 13);
 }

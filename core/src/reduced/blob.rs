@@ -31,14 +31,15 @@ use crate::float::Float;
 /// The blob's first four bytes.
 pub const MAGIC: [u8; 4] = *b"RTCF";
 /// The format version written and accepted.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 /// Length of the header, bytes.
 pub const HEADER_LEN: usize = 32;
 
 /// Number of payload values of `Coefficients<_, N, M>`.
 const fn value_count(n: usize, m: usize) -> usize {
-    // 8 scalars, 7 arrays of N, 3 scalars, er (M×2), cs and sn (M×N), 14 scalars.
-    8 + 7 * n + 3 + 2 * m + 2 * m * n + 14
+    // 8 scalars, 7 arrays of N, 3 scalars, gt and tv (N), 5 scalars, er (M×2), cs and sn
+    // (M×N), res and res_slope (M), 15 scalars.
+    8 + 7 * n + 3 + 2 * n + 5 + 2 * m + 2 * m * n + 2 * m + 15
 }
 
 /// Why a blob could not be written or read.
@@ -270,7 +271,7 @@ fn le_u64(b: &[u8], at: usize) -> u64 {
 }
 
 /// Number of fields in the payload.
-const FIELDS: usize = 35;
+const FIELDS: usize = 45;
 
 /// Field names, payload order (the declaration order), and their layout.
 const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
@@ -292,9 +293,19 @@ const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
     ("k0", ShapeOf::Scalar),
     ("c0", ShapeOf::Scalar),
     ("k1", ShapeOf::Scalar),
+    ("gt", ShapeOf::Array),
+    ("tv", ShapeOf::Array),
+    ("kr_psi", ShapeOf::Scalar),
+    ("inv_2r", ShapeOf::Scalar),
+    ("inv_4r", ShapeOf::Scalar),
+    ("kr_wpsi", ShapeOf::Scalar),
+    ("fr_floor", ShapeOf::Scalar),
     ("er", ShapeOf::MatrixTwo),
     ("cs", ShapeOf::MatrixM),
     ("sn", ShapeOf::MatrixM),
+    ("res", ShapeOf::Array),
+    ("res_slope", ShapeOf::Array),
+    ("res_max", ShapeOf::Scalar),
     ("kn", ShapeOf::Scalar),
     ("cn", ShapeOf::Scalar),
     ("ks", ShapeOf::Scalar),
@@ -360,9 +371,19 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         k0: T,
         c0: T,
         k1: T,
+        gt: [T; N],
+        tv: [T; N],
+        kr_psi: T,
+        inv_2r: T,
+        inv_4r: T,
+        kr_wpsi: T,
+        fr_floor: T,
         er: [[T; 2]; M],
         cs: [[T; M]; N],
         sn: [[T; M]; N],
+        res: [T; M],
+        res_slope: [T; M],
+        res_max: T,
         kn: T,
         cn: T,
         ks: T,
@@ -398,9 +419,19 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             k0,
             c0,
             k1,
+            gt,
+            tv,
+            kr_psi,
+            inv_2r,
+            inv_4r,
+            kr_wpsi,
+            fr_floor,
             er,
             cs,
             sn,
+            res,
+            res_slope,
+            res_max,
             kn,
             cn,
             ks,
@@ -441,9 +472,19 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             one(&self.k0),
             one(&self.c0),
             one(&self.k1),
+            &self.gt,
+            &self.tv,
+            one(&self.kr_psi),
+            one(&self.inv_2r),
+            one(&self.inv_4r),
+            one(&self.kr_wpsi),
+            one(&self.fr_floor),
             self.er.as_flattened(),
             self.cs.as_flattened(),
             self.sn.as_flattened(),
+            &self.res,
+            &self.res_slope,
+            one(&self.res_max),
             one(&self.kn),
             one(&self.cn),
             one(&self.ks),
@@ -483,9 +524,19 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             one(&mut self.k0),
             one(&mut self.c0),
             one(&mut self.k1),
+            &mut self.gt,
+            &mut self.tv,
+            one(&mut self.kr_psi),
+            one(&mut self.inv_2r),
+            one(&mut self.inv_4r),
+            one(&mut self.kr_wpsi),
+            one(&mut self.fr_floor),
             self.er.as_flattened_mut(),
             self.cs.as_flattened_mut(),
             self.sn.as_flattened_mut(),
+            &mut self.res,
+            &mut self.res_slope,
+            one(&mut self.res_max),
             one(&mut self.kn),
             one(&mut self.cn),
             one(&mut self.ks),
@@ -668,9 +719,19 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
             z,
             z,
             z,
+            [z; N],
+            [z; N],
+            z,
+            z,
+            z,
+            z,
+            z,
             [[z; 2]; M],
             [[z; M]; N],
             [[z; M]; N],
+            [z; M],
+            [z; M],
+            z,
             z,
             z,
             z,
@@ -870,11 +931,11 @@ mod tests {
         assert_eq!(c.values().count(), value_count(N, M));
         assert_eq!(
             Coefficients::<f32, N, M>::blob_len(),
-            32 + 4 * (25 + 7 * N + 2 * M + 2 * M * N)
+            32 + 4 * (31 + 9 * N + 4 * M + 2 * M * N)
         );
         assert_eq!(
             Coefficients::<f64, N, M>::blob_len(),
-            32 + 8 * (25 + 7 * N + 2 * M + 2 * M * N)
+            32 + 8 * (31 + 9 * N + 4 * M + 2 * M * N)
         );
     }
 
@@ -882,7 +943,7 @@ mod tests {
         let c = coeffs::<T>();
         let b = blob::<T>();
         assert_eq!(&b[..4], b"RTCF");
-        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 2);
+        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 3);
         assert_eq!(b[6], T::KIND);
         assert_eq!(b[7], 0);
         assert_eq!(u16::from_le_bytes([b[8], b[9]]), N as u16);
@@ -1124,7 +1185,7 @@ mod tests {
     #[test]
     fn other_versions() {
         // Version 1 (before the moving contact elements) and any later one are refused.
-        for v in [1u16, VERSION + 1] {
+        for v in [1u16, 2, VERSION + 1] {
             let mut b = blob::<f64>();
             b[4..6].copy_from_slice(&v.to_le_bytes());
             assert_eq!(
@@ -1296,9 +1357,19 @@ mod tests {
             c.k0,
             c.c0,
             c.k1,
+            c.gt,
+            c.tv,
+            c.kr_psi,
+            c.inv_2r,
+            c.inv_4r,
+            c.kr_wpsi,
+            c.fr_floor,
             c.er,
             c.cs,
             c.sn,
+            c.res,
+            c.res_slope,
+            c.res_max,
             c.kn,
             c.cn,
             c.ks,

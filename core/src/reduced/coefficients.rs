@@ -27,6 +27,10 @@ pub enum CoefficientError {
     /// The contact elements are farther apart than [`MAX_ELEMENT_SPACING`] (too few elements
     /// `M` for the footprint window).
     ElementSpacing(f64),
+    /// The residual flexibility between elements, taken from the previous step's loads, would
+    /// not settle: the spectral radius of `kn·C` between distinct elements (see
+    /// `Coefficients::res`) is not below 1. Too few modes for the tread's stiffness.
+    ResidualCoupling(f64),
 }
 
 /// Largest supported angle between neighbouring contact elements, rad: the step rotates the
@@ -55,6 +59,10 @@ impl core::fmt::Display for CoefficientError {
             } => write!(
                 f,
                 "the discrete system is unstable: mode n = {wave_number} has spectral radius {spectral_radius:.6} at spin {spin:.1} rad/s; raise the rate or use fewer modes"
+            ),
+            CoefficientError::ResidualCoupling(rho) => write!(
+                f,
+                "the residual flexibility between contact elements does not settle (spectral radius {rho:.3}, must be below 1): use more modes N"
             ),
             CoefficientError::ElementSpacing(d) => write!(
                 f,
@@ -106,6 +114,29 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) c0: T,
     /// Translation stiffness per unit mass (unwarped, for the spindle force), (rad/s)².
     pub(crate) k1: T,
+    /// Change of each mode's stiffness per unit mass with the belt's hoop tension under the
+    /// footprint, `(n²−1)²/(mb·R·(n²+1))`, (rad/s)² per N of `2π·ΔT`. The inflation term of
+    /// Eq. 3 is tension `T₀ = qR` and pressure `q` together; its tension part,
+    /// `cI·(n²−1)²/(n²+1)`, scales with `T/T₀`. The inextensible belt's tension changes under
+    /// load by `ΔT = ΣF_r/(2π)` (the uniform part of the radial contact load) plus, along the
+    /// belt, the integral of the sidewall's tangential reaction (`tv`).
+    pub(crate) gt: [T; N],
+    /// The sidewall's part of `2π·ΔT` at the bottom of the belt (φ = π) per unit amplitude
+    /// `a_n`: `2π·K_T·(−1)ⁿ/n² = cT·mb·(−1)ⁿ/n²`, N/m, from `dT/dφ = K_T·v`.
+    pub(crate) tv: [T; N],
+    /// `cR·mb/(4R)`, N/m²: the radial sidewall's reaction to the belt's uniform shrink, in
+    /// `2π·ΔT`, per unit `Σ(n − 1/n)²(a_n² + b_n²)`.
+    pub(crate) kr_psi: T,
+    /// `1/(2R)`, 1/m: the second-order part of the material's speed along the belt.
+    pub(crate) inv_2r: T,
+    /// `1/(4R)`, 1/m: the belt's uniform shrink per unit `Σ(n − 1/n)²(a_n² + b_n²)`.
+    pub(crate) inv_4r: T,
+    /// `cR·mb·Δφ/(2R)`, N/m²: the radial sidewall's part of `2π·ΔT` at the bottom per unit
+    /// `Σ_j sgn(φ_j − π)·w_j·s_j` (see the step).
+    pub(crate) kr_wpsi: T,
+    /// Most compressive `2π·ΔT` the stiffness follows, N (< 0): at it every mode keeps at least
+    /// three quarters of its stiffness.
+    pub(crate) fr_floor: T,
     /// Radial unit vector of each contact element, `(sin φ, cos φ)`.
     pub(crate) er: [[T; 2]; M],
     /// `cos(n·φ_j)`, mode-major: `cs[n − 1][j]` (the step's sums over elements run along
@@ -113,7 +144,16 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) cs: [[T; M]; N],
     /// `sin(n·φ_j)`, mode-major as `cs`.
     pub(crate) sn: [[T; M]; N],
-    /// Tread radial stiffness per element, N/m.
+    /// Residual flexibility between elements `k` apart, `C(kΔφ)`, m/N (`res[0]` = 0: an
+    /// element's own residual flexibility is in series with its tread, in `kn`).
+    pub(crate) res: [T; M],
+    /// Its slope `C'(kΔφ)`, m/(N·rad) (odd in the angle: element j's slope from element k's
+    /// load is `sgn(j − k)·res_slope[|j − k|]`).
+    pub(crate) res_slope: [T; M],
+    /// `max |res|`, m/N, for the step's bound on the belt's displacement.
+    pub(crate) res_max: T,
+    /// Tread radial stiffness per element, in series with the residual flexibility at the
+    /// element, N/m.
     pub(crate) kn: T,
     /// Tread radial damping per element, N·s/m.
     pub(crate) cn: T,
@@ -193,6 +233,43 @@ pub(crate) fn discrete_mode<T: Float>(kdt2: T, x: T) -> (T, T) {
 /// Fraction of the contact elements the stability check loads at once: a footprint of 60 % of
 /// the window (±0.3 rad with the default ±0.5 rad), beyond the largest rated load.
 const LOADED_FRACTION: f64 = 0.6;
+
+/// Largest fraction of a mode's stiffness the hoop-tension change may take away (see
+/// `Coefficients::gt`): reached at a total radial load far beyond any rated one (about
+/// 25 kN on the bundled tire).
+const TENSION_SOFTENING_LIMIT: f64 = 0.25;
+
+/// Largest accepted spectral radius of the residual coupling between elements.
+const COUPLING_LIMIT: f64 = 0.95;
+
+/// Spectral radius of `kn·C` between distinct elements (the symmetric Toeplitz matrix
+/// `kn·res[|i − j|]`, zero diagonal) over the whole window, by power iteration on its square.
+/// The step applies that coupling from the previous step's loads; the fixed point it iterates
+/// to converges when the radius is below 1 (that of any set of elements in contact is at most
+/// this one's, by interlacing).
+fn coupling_radius<const M: usize>(res: &[impl Float; M], kn: f64) -> f64 {
+    let a = |i: usize, j: usize| kn * res[i.abs_diff(j)].to_f64();
+    let mut x = [1.0f64; M];
+    let mut y = [0.0f64; M];
+    let mut lambda2 = 0.0;
+    for _ in 0..200 {
+        for _ in 0..2 {
+            for (i, yi) in y.iter_mut().enumerate() {
+                *yi = (0..M).map(|j| a(i, j) * x[j]).sum();
+            }
+            x = y;
+        }
+        let norm = libm::sqrt(x.iter().map(|v| v * v).sum::<f64>());
+        if !(norm > 0.0 && norm.is_finite()) {
+            return if norm == 0.0 { 0.0 } else { f64::INFINITY };
+        }
+        lambda2 = norm;
+        for v in &mut x {
+            *v /= norm;
+        }
+    }
+    libm::sqrt(lambda2)
+}
 
 /// Highest wave number summed in the residual flexibility.
 const RESIDUAL_MODES: usize = 4096;
@@ -350,6 +427,9 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         let mut nf = [T::ZERO; N];
         let mut inv_n = [T::ZERO; N];
         let mut inv_m = [T::ZERO; N];
+        let mut gt = [T::ZERO; N];
+        let mut tv = [T::ZERO; N];
+        let mut fr_floor = f64::NEG_INFINITY;
         for k in 0..N {
             let n = (k + 1) as f64;
             let n2 = n * n;
@@ -362,6 +442,16 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             nf[k] = T::from_f64(n);
             inv_n[k] = T::from_f64(1.0 / n);
             inv_m[k] = T::from_f64(2.0 * n2 / (mb * (n2 + 1.0)));
+            let gk = (n2 - 1.0) * (n2 - 1.0) / (mb * p.belt_radius * (n2 + 1.0));
+            gt[k] = T::from_f64(gk);
+            let sign = if k % 2 == 0 { -1.0 } else { 1.0 };
+            tv[k] = T::from_f64(p.ring.c_t * mb * sign / n2);
+            if gk > 0.0 {
+                fr_floor = fr_floor.max(-TENSION_SOFTENING_LIMIT * wn * wn / gk);
+            }
+        }
+        if !fr_floor.is_finite() {
+            fr_floor = 0.0;
         }
         // Contact elements, evenly over [π − a, π + a].
         let a = p.footprint_half_angle;
@@ -383,22 +473,42 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         }
         let arc = r * dphi;
         let area = arc * p.tread_width;
-        // Residual (static) flexibility of the truncated modes n > N under a radial point load,
-        // Σ 1/(M_n·ŵ_n²), in series with each element's tread: the belt's local compliance
-        // that the retained modes miss.
-        let mut c_res = 0.0;
-        for n in (N + 1)..=RESIDUAL_MODES {
+        // Residual (static) flexibility of the truncated modes n > N: the radial displacement
+        // at angle Δ from a unit radial point load, C(Δ) = Σ 2n²·cos(nΔ)/(mb(n² + 1)ŵ_n²). Its
+        // value at Δ = 0 is put in series with each element's tread; C(kΔφ) for k >= 1 moves
+        // each element by its neighbours' loads (`res`), so the belt conforms to a road
+        // feature narrower than the retained modes. cos(nkΔφ) by the Chebyshev recurrence.
+        let comp = |n: usize| {
             let nf = n as f64;
             let n2 = nf * nf;
-            let wn2 = {
-                let c = p.ring;
-                (c.c_b * n2 * (n2 - 1.0) * (n2 - 1.0)
-                    + c.c_i * n2 * (n2 - 1.0)
-                    + c.c_r * n2
-                    + c.c_t)
-                    / (n2 + 1.0)
-            };
-            c_res += 2.0 * n2 / (mb * (n2 + 1.0) * wn2);
+            let c = p.ring;
+            let wn2 = (c.c_b * n2 * (n2 - 1.0) * (n2 - 1.0)
+                + c.c_i * n2 * (n2 - 1.0)
+                + c.c_r * n2
+                + c.c_t)
+                / (n2 + 1.0);
+            2.0 * n2 / (mb * (n2 + 1.0) * wn2)
+        };
+        let c_res: f64 = ((N + 1)..=RESIDUAL_MODES).map(comp).sum();
+        let mut res = [T::ZERO; M];
+        let mut res_slope = [T::ZERO; M];
+        let mut res_max = 0.0f64;
+        for k in 1..M {
+            let x = dphi * k as f64;
+            let two_c = 2.0 * libm::cos(x);
+            let (mut prev, mut cur) = (libm::cos(N as f64 * x), libm::cos((N + 1) as f64 * x));
+            let (mut sprev, mut scur) = (libm::sin(N as f64 * x), libm::sin((N + 1) as f64 * x));
+            let (mut sum, mut slope) = (0.0, 0.0);
+            for n in (N + 1)..=RESIDUAL_MODES {
+                let cn = comp(n);
+                sum += cn * cur;
+                slope -= cn * n as f64 * scur;
+                (prev, cur) = (cur, two_c * cur - prev);
+                (sprev, scur) = (scur, two_c * scur - sprev);
+            }
+            res[k] = T::from_f64(sum);
+            res_slope[k] = T::from_f64(slope);
+            res_max = res_max.max(libm::fabs(sum));
         }
         let kn_tread = p.tread_radial_stiffness * area;
         let kn = kn_tread / (1.0 + kn_tread * c_res);
@@ -422,9 +532,19 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             k0: T::from_f64(warp(w(0))),
             c0: T::from_f64(ct),
             k1: T::from_f64(w(1) * w(1)),
+            gt,
+            tv,
+            kr_psi: T::from_f64(p.ring.c_r * mb / (4.0 * r)),
+            inv_2r: T::from_f64(0.5 / r),
+            inv_4r: T::from_f64(0.25 / r),
+            kr_wpsi: T::from_f64(p.ring.c_r * mb * dphi / (2.0 * r)),
+            fr_floor: T::from_f64(fr_floor),
             er,
             cs,
             sn,
+            res,
+            res_slope,
+            res_max: T::from_f64(res_max),
             kn: T::from_f64(kn),
             cn: T::from_f64(p.tread_radial_damping * area),
             ks: T::from_f64(ks),
@@ -442,6 +562,10 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             rate_hz,
         };
         coeffs.check_stability(p, kn, p.tread_radial_damping * area)?;
+        let rho = coupling_radius::<M>(&coeffs.res, kn);
+        if rho.is_nan() || rho >= COUPLING_LIMIT {
+            return Err(CoefficientError::ResidualCoupling(rho));
+        }
         Ok(coeffs)
     }
 
@@ -456,7 +580,10 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
                 let inv_m = self.inv_m[k].to_f64();
                 // The loaded elements: at most their sum on a mode (cos² + sin²/n² <= 1).
                 let loaded = LOADED_FRACTION * M as f64;
-                for (kc, cc) in [(0.0, 0.0), (loaded * kn * inv_m, loaded * cn * inv_m)] {
+                // Free; loaded; loaded with the belt's tension at its floor (softest).
+                let soft = self.fr_floor.to_f64() * self.gt[k].to_f64();
+                let (kl, cl) = (loaded * kn * inv_m, loaded * cn * inv_m);
+                for (kc, cc) in [(0.0, 0.0), (kl, cl), (kl + soft, cl)] {
                     let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + kc;
                     let ev = mode_eigenvalues(
                         kk,

@@ -17,7 +17,10 @@ pub use params::{ParamError, ParamField, TireParams};
 pub use road::{FlatRoad, RoadProfile, SampledRoad};
 pub use step::{Flags, Input, Output, Spin, State, step};
 
-/// The default number of ring modes.
-pub const DEFAULT_N: usize = 24;
-/// The default number of contact elements.
-pub const DEFAULT_M: usize = 48;
+/// The default number of ring modes, chosen from the measured agreement with the full model
+/// (README, `ringtire compare`): with the residual flexibility coupling the elements, the
+/// footprint's stiffness and envelopment no longer change beyond n = 16.
+pub const DEFAULT_N: usize = 16;
+/// The default number of contact elements over the ±0.5 rad window (5.9 mm apart at the
+/// belt): the envelopment of a 14 mm cleat needs elements at most about 6 mm apart.
+pub const DEFAULT_M: usize = 64;

@@ -17,6 +17,20 @@
 //! its own stick/slip shear history (no transport between elements, hence no numerical
 //! diffusion of the shear) and a road feature stays under the same elements while it rolls
 //! through. Symplectic Euler, fixed step.
+//!
+//! Beyond the linear ring, four terms make the footprint follow the full nonlinear belt (each
+//! measured against it; README):
+//! - **Hoop tension under load.** The inextensible belt's tension carries the uniform part of
+//!   the radial contact load, `ΔT = ΣF_r/(2π)`, and along the belt follows
+//!   `dT/dφ = K_T·v + K_R·w·ψ` (sidewall tangential reaction, and the radial one tilted by the
+//!   belt's rotation `ψ = (w' − v)/R`). Its value at the bottom scales the tension part
+//!   `cI·(n²−1)²/(n²+1)` of each mode's stiffness (Eq. 3's `cI` term is tension and pressure).
+//! - **Shrink.** The bent belt keeps its length by a uniform radial shrink `w₀ = −⟨Rψ²/2⟩`.
+//! - **Residual flexibility between elements.** The truncated modes' static displacement
+//!   `C(Δ)` and slope `C'(Δ)` from the neighbours' loads of the previous step move each element,
+//!   so the belt conforms to a road feature narrower than the retained modes.
+//! - **Material speed.** The material moves along the belt at `Ω·R`: its tangential part is
+//!   `Ω(R − s²/(2R))` to second order, which sets the effective rolling radius.
 
 use super::coefficients::Coefficients;
 use super::road::RoadProfile;
@@ -113,6 +127,10 @@ pub struct State<T: Float, const N: usize, const M: usize> {
     /// Shear deflection of the tread at each contact element, m. The elements move with the
     /// belt's material (see [`State::grid_offset`]), so each keeps its own shear history.
     pub shear: [T; M],
+    /// Radial force the road put on the belt at each contact element in the previous step, N
+    /// (negative: inward), for the residual flexibility between elements. Moves with the
+    /// elements as `shear` does.
+    pub load: [T; M],
     /// Position of the contact elements, which move with the belt: element `j` sits at
     /// `φ_j + grid_offset·Δφ`, `0 <= grid_offset < 1`. When the offset passes a whole spacing
     /// the elements are relabelled by one and a fresh, unsheared element enters at the edge.
@@ -142,6 +160,7 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
             theta_rate: T::ZERO,
             spin: T::ZERO,
             shear: [T::ZERO; M],
+            load: [T::ZERO; M],
             grid_offset: T::ZERO,
             prev_velocity: [T::ZERO; 2],
             primed: false,
@@ -158,8 +177,8 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
         for k in 0..N {
             s += self.a[k] + self.b[k] + self.va[k] + self.vb[k];
         }
-        for u in &self.shear {
-            s += *u;
+        for (u, f) in self.shear.iter().zip(&self.load) {
+            s += *u + *f;
         }
         s.is_finite()
     }
@@ -339,6 +358,15 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         rot_c[k] = cn_;
         rot_s[k] = sn_;
     }
+    // The bent belt keeps its length: its rotation ψ = (w' − v)/R takes up Rψ²/2 of it at
+    // second order, which the belt gives back by a uniform radial shrink
+    // w₀ = −⟨Rψ²/2⟩ = −Σ(n − 1/n)²(a² + b²)/(4R) (∫ψ²dφ = (π/R²)Σ(n − 1/n)²(a² + b²)).
+    let mut psi2 = T::ZERO;
+    for k in 0..N {
+        let rot = c.nf[k] - c.inv_n[k];
+        psi2 += rot * rot * (s.a[k] * s.a[k] + s.b[k] * s.b[k]);
+    }
+    let shrink = psi2 * c.inv_4r;
     let mut ra = [T::ZERO; N];
     let mut rb = [T::ZERO; N];
     let mut rva = [T::ZERO; N];
@@ -356,6 +384,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut qa = [T::ZERO; N];
     let mut qb = [T::ZERO; N];
     let mut q_theta = T::ZERO;
+    // Total radial contact force on the belt, N (negative: inward).
+    let mut fr_sum = T::ZERO;
     let mut contacts = 0u32;
     // Rays of the elements in contact that reach the road: the contact length in rays.
     let mut contact_rays = 0u32;
@@ -367,7 +397,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // at least at pc_z + R·er_z − bw·|er_z| − bv·|er_x|, and its rays start at most half an
     // element's arc × |er_x| lower still. Those that stay above the road's highest point by
     // more than the tread are the two ends of the window; they keep no shear.
-    let (mut bw, mut bv) = (T::ZERO, T::ZERO);
+    // The residual flexibility moves element j by Σ_k C(|j − k|Δφ)·F_k from the previous
+    // step's loads, at most res_max·Σ|F_k|.
+    let mut load_abs = T::ZERO;
+    for f in &s.load {
+        load_abs += f.abs();
+    }
+    let (mut bw, mut bv) = (c.res_max * load_abs, T::ZERO);
     for k in 0..N {
         let m = ra[k].abs() + rb[k].abs();
         bw += m;
@@ -396,30 +432,92 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             break;
         }
     }
-    // Radial and tangential belt displacement at those elements, summed mode by mode along the
-    // tables' rows (contiguous, so the element loop vectorises where the target can):
-    // w_j = Σ a'cos nφ_j + b'sin nφ_j, v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n.
+    // Radial and tangential belt displacement and the belt's slope at those elements, summed
+    // mode by mode along the tables' rows (contiguous, so the element loop vectorises where the
+    // target can): w_j = Σ a'cos nφ_j + b'sin nφ_j, v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n and
+    // s_j = w'_j − v_j = Σ (n − 1/n)(b'cos nφ_j − a'sin nφ_j).
     let mut wj = [T::ZERO; M];
     let mut vj = [T::ZERO; M];
+    let mut sj = [T::ZERO; M];
     let j1 = j1.min(M);
     let j0 = j0.min(j1);
     for k in 0..N {
         let (ak, bk) = (ra[k], rb[k]);
         let (an, bn) = (ak * c.inv_n[k], bk * c.inv_n[k]);
+        let rot = c.nf[k] - c.inv_n[k];
+        let (as_, bs) = (ak * rot, bk * rot);
         let (csk, snk) = (&c.cs[k], &c.sn[k]);
         for j in j0..j1 {
             wj[j] += ak * csk[j] + bk * snk[j];
             vj[j] += bn * csk[j] - an * snk[j];
+            sj[j] += bs * csk[j] - as_ * snk[j];
         }
     }
+    // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
+    // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
+    let mut wres = [T::ZERO; M];
+    let mut sres = [T::ZERO; M];
+    if load_abs > T::ZERO {
+        for (k, &f) in s.load.iter().enumerate() {
+            if f == T::ZERO {
+                continue;
+            }
+            // j >= k: distance j − k, rising.
+            let lo = k.max(j0);
+            if let (Some(w), Some(sl), Some(r), Some(rs)) = (
+                wres.get_mut(lo..j1),
+                sres.get_mut(lo..j1),
+                c.res.get(lo.saturating_sub(k)..),
+                c.res_slope.get(lo.saturating_sub(k)..),
+            ) {
+                for (((w, sl), r), rs) in w.iter_mut().zip(sl.iter_mut()).zip(r).zip(rs) {
+                    *w += f * *r;
+                    *sl += f * *rs;
+                }
+            }
+            // j < k: distance k − j, falling.
+            let hi = k.min(j1);
+            if j0 < hi
+                && let (Some(w), Some(sl), Some(r), Some(rs)) = (
+                    wres.get_mut(j0..hi),
+                    sres.get_mut(j0..hi),
+                    c.res.get((k + 1).saturating_sub(hi)..=k.saturating_sub(j0)),
+                    c.res_slope
+                        .get((k + 1).saturating_sub(hi)..=k.saturating_sub(j0)),
+                )
+            {
+                for (((w, sl), r), rs) in w
+                    .iter_mut()
+                    .zip(sl.iter_mut())
+                    .zip(r.iter().rev())
+                    .zip(rs.iter().rev())
+                {
+                    *w += f * *r;
+                    *sl -= f * *rs;
+                }
+            }
+        }
+    }
+    // The radial sidewall force, tilted by the belt's rotation ψ = s/R, has a component along
+    // the belt that the tension carries: dT/dφ ⊃ K_R·w·ψ. Concentrated where the belt bends
+    // into the footprint; it raises the tension at the bottom over its mean by
+    // −½Σ K_R·w_j·ψ_j·sgn(φ_j − π)·Δφ (`kr_wpsi` = cR·mb·Δφ/(2R) per unit w·s, times 2π).
+    let mid = T::from_f64(0.5 * (M as f64 - 1.0));
+    let mut tilt = T::ZERO;
+    for j in j0..j1 {
+        let rel = c.dphi * (T::from_u32(j as u32) - mid) + delta;
+        let ws = wj[j] * sj[j];
+        tilt += if rel > T::ZERO { ws } else { -ws };
+    }
     for j in 0..M {
+        s.load[j] = T::ZERO;
         if j < j0 || j >= j1 {
             s.shear[j] = T::ZERO;
             continue;
         }
         // Position first: an element whose tread cannot reach the road's highest point is
         // skipped before its slope and velocity are summed.
-        let (w, v) = (wj[j], vj[j]);
+        let (w, v) = (wj[j] - shrink + wres[j], vj[j]);
         let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
         let rw = r + w;
@@ -431,15 +529,15 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             s.shear[j] = T::ZERO;
             continue;
         }
-        let (mut wp, mut wd, mut vd) = (T::ZERO, T::ZERO, T::ZERO);
+        let (mut wd, mut vd) = (T::ZERO, T::ZERO);
         for k in 0..N {
             let (cc, ss) = (c.cs[k][j], c.sn[k][j]);
-            wp += (rb[k] * cc - ra[k] * ss) * c.nf[k];
             wd += rva[k] * cc + rvb[k] * ss;
             vd += (rvb[k] * cc - rva[k] * ss) * c.inv_n[k];
         }
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
-        let slope = wp - v;
+        let slope = sj[j] + sres[j];
+        let wp = slope + v;
         let inv_len = T::ONE / (r * r + slope * slope).sqrt();
         let nrm = [
             (r * er[0] - slope * et[0]) * inv_len,
@@ -489,9 +587,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             continue;
         }
         let dist = c.tread - compression * T::from_f64(1.0 / SUB_RAYS as f64);
-        // Material velocity of the belt point.
+        // Material velocity of the belt point. The inextensible belt's material moves along
+        // the belt at Ω·R: its tangential part is Ω(R + w + v') = Ω·R·√(1 − ψ²) ≈
+        // Ω(R − s²/(2R)) with the belt's rotation ψ = s/R to second order (the modes' linear
+        // v' = −w alone would make it Ω·R, too fast by ψ²/2 where the belt bends into the
+        // footprint).
         let vr = wd + omega_b * slope;
-        let vt = vd + omega_b * r;
+        let vt = vd + omega_b * (r - slope * slope * c.inv_2r);
         let vel = [
             vc[0] + vr * er[0] + vt * et[0],
             vc[1] + vr * er[1] + vt * et[1],
@@ -522,6 +624,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let f = [-fn_ * nrm[0] - fs * tan[0], -fn_ * nrm[1] - fs * tan[1]];
         let fr = f[0] * er[0] + f[1] * er[1];
         let ft = f[0] * et[0] + f[1] * et[1];
+        fr_sum += fr;
+        s.load[j] = fr;
         for k in 0..N {
             let ftn = ft * c.inv_n[k];
             let (cc, ss) = (c.cs[k][j], c.sn[k][j]);
@@ -562,13 +666,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         whole += 1;
     }
     if whole != 0 {
-        let old = s.shear;
+        let (old, old_load) = (s.shear, s.load);
         for j in 0..M {
             let i = j as i64 - whole;
-            s.shear[j] = if i >= 0 && (i as usize) < M {
-                old[i as usize]
+            (s.shear[j], s.load[j]) = if i >= 0 && (i as usize) < M {
+                (old[i as usize], old_load[i as usize])
             } else {
-                T::ZERO
+                (T::ZERO, T::ZERO)
             };
         }
     }
@@ -592,9 +696,19 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // Modes: symplectic Euler.
     let om2 = omega_b * omega_b;
     let dt2 = dt * dt;
+    // The belt's hoop tension under the footprint, 2π·ΔT. Its mean carries the uniform part of
+    // the radial load: the contact's ΣF_r, less the radial sidewall's reaction to the uniform
+    // shrink −⟨Rψ²/2⟩ that the bent belt's length needs (2π·K_R·R·∫ψ²/(4π), with
+    // ∫ψ²dφ = (π/R²)Σ(n − 1/n)²(a² + b²)). Along the belt it follows dT/dφ = K_T·v + K_R·w·ψ
+    // to the bottom (`tv`, `tilt`). The tension part of each mode's stiffness follows it.
+    let mut tension = fr_sum - c.kr_wpsi * tilt + c.kr_psi * psi2;
+    for k in 0..N {
+        tension += c.tv[k] * s.a[k];
+    }
+    let tension = tension.max(c.fr_floor).min(T::ZERO);
     for k in 0..N {
         let (kdt2, g) = super::coefficients::discrete_mode(
-            (c.kw[k] - c.h[k] * om2) * dt2,
+            (c.kw[k] + tension * c.gt[k] - c.h[k] * om2) * dt2,
             c.g[k] * omega_b * dt,
         );
         let kk = kdt2 * c.inv_dt * c.inv_dt;

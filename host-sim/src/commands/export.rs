@@ -133,12 +133,12 @@ fn coefficient_error(e: &CoefficientError, tire: &TireFile, scalar: &str, rate: 
             "{}: the reduced model refuses the tire's parameters: {e}",
             tire.file
         )),
-        CoefficientError::Unstable { .. } | CoefficientError::ElementSpacing(_) => {
-            Error::Model(format!(
-                "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
-                tire.file
-            ))
-        }
+        CoefficientError::Unstable { .. }
+        | CoefficientError::ElementSpacing(_)
+        | CoefficientError::ResidualCoupling(_) => Error::Model(format!(
+            "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
+            tire.file
+        )),
     }
 }
 
