@@ -1,5 +1,5 @@
 //! Speed of one step of the reduced model, rolling at 30 km/h under 4450 N on a flat road,
-//! f32 and f64, at the default (N, M) = (24, 48) and at (12, 24).
+//! f32 and f64, at the default (N, M) = (16, 64), at the earlier default (24, 48) and at (12, 24).
 //! Run: `cargo bench -p ringtire-benches --bench reduced_step`.
 #![allow(
     missing_docs,
@@ -61,6 +61,8 @@ fn bench_one<T: Float, const N: usize, const M: usize>(c: &mut Criterion, name: 
 }
 
 fn bench(c: &mut Criterion) {
+    bench_one::<f32, 16, 64>(c, "reduced_step_f32_N16_M64");
+    bench_one::<f64, 16, 64>(c, "reduced_step_f64_N16_M64");
     bench_one::<f32, 24, 48>(c, "reduced_step_f32_N24_M48");
     bench_one::<f64, 24, 48>(c, "reduced_step_f64_N24_M48");
     bench_one::<f32, 12, 24>(c, "reduced_step_f32_N12_M24");

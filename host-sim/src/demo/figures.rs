@@ -257,8 +257,10 @@ pub fn cleat_figures(
 pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Result<()> {
     const BIN_NS: u64 = 100;
     let mut series = Vec::new();
-    let mut csv = String::from(
-        "# ringtire demo: step time of the reduced model (f64, N = 24, M = 48), per core\ncore,bin_start_us,bin_end_us,steps\n",
+    let mut csv = format!(
+        "# ringtire demo: step time of the reduced model (f64, N = {}, M = {}), per core\ncore,bin_start_us,bin_end_us,steps\n",
+        ringtire::reduced::DEFAULT_N,
+        ringtire::reduced::DEFAULT_M
     );
     for c in cores {
         let total = c.steps.len().max(1) as f64;

@@ -41,7 +41,9 @@ pub fn wcet(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
                 key,
                 figure: fig,
                 quantity: format!(
-                    "{what}, f64, N = 24, M = 48, {} s at 10 kHz (goal: 10 us)",
+                    "{what}, f64, N = {}, M = {}, {} s at 10 kHz (goal: 10 us)",
+                    ringtire::reduced::DEFAULT_N,
+                    ringtire::reduced::DEFAULT_M,
                     cfg.wcet_seconds
                 ),
                 model: "timing",
