@@ -8,7 +8,7 @@
 )] // test code
 
 use ringtire::reduced::{
-    CoefficientError, Coefficients, Flags, FlatRoad, Input, Spin, State, TireParams, step,
+    CoefficientError, Coefficients, Flags, FlatRoad, Input, Output, Spin, State, TireParams, step,
 };
 use ringtire::{Formulation, Ring, dispersion, hz_to_rad_s, rad_s_to_hz};
 use ringtire_host_sim::reduced_host::params_from_tire;
@@ -98,10 +98,33 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
 
 /// The contact elements move with the belt and are relabelled every element pitch; steady
 /// rolling on a flat road must stay steady (no force ripple at the pitch frequency, about
-/// 1 kHz at 30 km/h). The bound, 0.1 % of the load, is a tenth of what the paper's figures
+/// 1.4 kHz at 30 km/h at M = 64). The bound, 0.1 % of the load, is a tenth of what the paper's figures
 /// resolve.
 #[test]
 fn steady_rolling_on_a_flat_road_is_steady() {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut relabelled = 0;
+    let mut last = 0.0;
+    roll_on_flat(20_000, |i, s, o| {
+        assert!((0.0..1.0).contains(&s.grid_offset));
+        if s.grid_offset < last {
+            relabelled += 1;
+        }
+        last = s.grid_offset;
+        if i >= 15_000 {
+            lo = lo.min(o.fz);
+            hi = hi.max(o.fz);
+        }
+    });
+    // 2 s at 8.33 m/s over a pitch of about 6 mm: some 2,800 relabellings.
+    assert!(relabelled > 1_500, "{relabelled}");
+    assert!((hi - lo) / lo < 1e-3, "Fz {lo}..{hi}");
+}
+
+/// Rolls the default model free at 30 km/h on a flat road, 14.5 mm below the unloaded radius
+/// (about 4400 N), from a settled start (the first 0.4 s heavily damped); `each` sees every
+/// step's index, state and output.
+fn roll_on_flat(steps: u32, mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>)) {
     let (p, r0) = params();
     let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
     let mut settling = p;
@@ -109,10 +132,7 @@ fn steady_rolling_on_a_flat_road_is_steady() {
     let cs = Coefficients::<f64, N, M>::new(&settling, 10_000.0).unwrap();
     let mut s = State::<f64, N, M>::rest();
     let (v, z) = (30.0 / 3.6, r0 - 0.0145);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut relabelled = 0;
-    let mut last = 0.0;
-    for i in 0..20_000 {
+    for i in 0..steps {
         let input = Input {
             spindle_position: [v * f64::from(i) * 1e-4, z],
             spindle_velocity: [v, 0.0],
@@ -125,19 +145,8 @@ fn steady_rolling_on_a_flat_road_is_steady() {
             road: &FlatRoad,
         };
         let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
-        assert!((0.0..1.0).contains(&s.grid_offset));
-        if s.grid_offset < last {
-            relabelled += 1;
-        }
-        last = s.grid_offset;
-        if i >= 15_000 {
-            lo = lo.min(o.fz);
-            hi = hi.max(o.fz);
-        }
+        each(i, &s, &o);
     }
-    // 2 s at 8.33 m/s over a pitch of about 8 mm: some 2,000 relabellings.
-    assert!(relabelled > 1_500, "{relabelled}");
-    assert!((hi - lo) / lo < 1e-3, "Fz {lo}..{hi}");
 }
 
 fn settle<T: ringtire::float::Float>(
@@ -365,32 +374,13 @@ fn a_narrow_cleat_is_carried_as_by_a_fine_model() {
 /// with the modes' linear kinematics alone it came out 1.2 mm too large.
 #[test]
 fn free_rolling_radius_is_the_belt_radius() {
-    let (p, r0) = params();
-    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
-    let mut s = State::<f64, N, M>::rest();
-    settle(&c, &mut s, r0 - 0.0145, 1);
-    let (v, z) = (30.0 / 3.6, r0 - 0.0145);
-    let mut settling = p;
-    settling.damping_ratios = [0.5; 3];
-    let cs = Coefficients::<f64, N, M>::new(&settling, 10_000.0).unwrap();
+    let (p, _) = params();
     let mut sum = 0.0;
-    for i in 0..20_000 {
-        let input = Input {
-            spindle_position: [v * f64::from(i) * 1e-4, z],
-            spindle_velocity: [v, 0.0],
-            spin: if i == 0 {
-                Spin::Speed(v / p.belt_radius)
-            } else {
-                Spin::Torque(0.0)
-            },
-            friction: 1.0,
-            road: &FlatRoad,
-        };
-        let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
+    roll_on_flat(20_000, |i, _, o| {
         if i >= 10_000 {
             sum += o.rolling_radius;
         }
-    }
+    });
     let radius = sum / 10_000.0;
     assert!(
         (radius - p.belt_radius).abs() < 0.5e-3,
