@@ -296,7 +296,7 @@ fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_,
 /// Advances the state by one step and returns the spindle forces.
 ///
 /// No allocation, no panic path, bounded loops (N modes, M elements, [`SUB_RAYS`] rays per
-/// element, at most 18 road samples per ray). Bad inputs (NaN, infinity, a spindle closer than R/2 to the road or farther than
+/// element, at most 18 road samples per ray, M × M element pairs for the residual flexibility). Bad inputs (NaN, infinity, a spindle closer than R/2 to the road or farther than
 /// 4R, speeds beyond twice the checked maximum) give zero forces with [`Flags::BAD_INPUT`] and
 /// leave the state as it was; the next sane input carries on from it.
 #[allow(clippy::needless_range_loop)] // mode and element tables are indexed together
