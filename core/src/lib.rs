@@ -23,8 +23,10 @@
 //! - [`envelope`]: the simple enveloping model, Eqs. 16-19.
 //! - [`reduced`]: the real-time reduced belt model (ring modes plus footprint contact).
 //! - [`float`]: the `f32`/`f64` abstraction of the real-time code.
+//! - [`crc`]: CRC-32 (IEEE 802.3), for the coefficient blob and the tire node's frames.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 
+pub mod crc;
 pub mod dispersion;
 pub mod envelope;
 pub mod float;

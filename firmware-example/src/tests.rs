@@ -117,6 +117,27 @@ fn bits(o: &Output<f32>) -> [u32; 6] {
     [o.fx, o.fz, o.my, o.contact_length, o.rolling_radius, o.spin].map(f32::to_bits)
 }
 
+/// The node over the mocks, on a flat road.
+type MockNode<'a> = Node<'a, SpiMock<u8>, PinMock, Ticker, FlatRoad, N, M>;
+
+/// The node stepping `c` on a flat road over an SPI and a pin mock that expect `spi` and
+/// `pin`; the mocks come back too, for their `done`.
+fn mocked<'a>(
+    c: &'a Coefficients<f32, N, M>,
+    spi: &[Spi<u8>],
+    pin: &[Pin],
+) -> (MockNode<'a>, SpiMock<u8>, PinMock) {
+    let (spi_mock, pin_mock) = (SpiMock::new(spi), PinMock::new(pin));
+    let node = Node::new(
+        spi_mock.clone(),
+        pin_mock.clone(),
+        Ticker::default(),
+        c,
+        &FlatRoad,
+    );
+    (node, spi_mock, pin_mock)
+}
+
 #[test]
 fn good_frames_step_the_model_and_answer() {
     let c = coefficients();
@@ -134,15 +155,7 @@ fn good_frames_step_the_model_and_answer() {
         spi.extend(spi_period(&f.encode(), Some(&out)));
         pin.extend([Pin::set(PinState::High), Pin::set(PinState::Low)]);
     }
-    let mut spi_mock = SpiMock::new(&spi);
-    let mut pin_mock = PinMock::new(&pin);
-    let mut node = Node::new(
-        spi_mock.clone(),
-        pin_mock.clone(),
-        Ticker::default(),
-        &c,
-        &FlatRoad,
-    );
+    let (mut node, mut spi_mock, mut pin_mock) = mocked(&c, &spi, &pin);
     for (f, o) in frames.iter().zip(&want) {
         match node.period().unwrap() {
             Period::Stepped {
@@ -193,14 +206,7 @@ fn a_bad_crc_is_counted_and_ignored_and_the_node_goes_on() {
     for _ in 0..3 {
         pin.extend([Pin::set(PinState::High), Pin::set(PinState::Low)]);
     }
-    let (mut spi_mock, mut pin_mock) = (SpiMock::new(&spi), PinMock::new(&pin));
-    let mut node = Node::new(
-        spi_mock.clone(),
-        pin_mock.clone(),
-        Ticker::default(),
-        &c,
-        &FlatRoad,
-    );
+    let (mut node, mut spi_mock, mut pin_mock) = mocked(&c, &spi, &pin);
     assert!(matches!(node.period(), Ok(Period::Stepped { .. })));
     assert!(matches!(
         node.period(),
@@ -247,14 +253,7 @@ fn sequence_gaps_and_repeats_are_counted_and_ignored() {
             spi.extend(spi_period(&f.encode(), None));
         }
     }
-    let (mut spi_mock, mut pin_mock) = (SpiMock::new(&spi), PinMock::new(&pin));
-    let mut node = Node::new(
-        spi_mock.clone(),
-        pin_mock.clone(),
-        Ticker::default(),
-        &c,
-        &FlatRoad,
-    );
+    let (mut node, mut spi_mock, mut pin_mock) = mocked(&c, &spi, &pin);
     let mut rejects = Vec::new();
     for _ in &frames {
         if let Period::Rejected(r) = node.period().unwrap() {
@@ -289,14 +288,7 @@ fn malformed_frames_are_counted_apart_from_bad_crcs() {
     b[40..].copy_from_slice(&crc.to_le_bytes());
     let spi = spi_period(&b, None);
     let pin = [Pin::set(PinState::Low)];
-    let (mut spi_mock, mut pin_mock) = (SpiMock::new(&spi), PinMock::new(&pin));
-    let mut node = Node::new(
-        spi_mock.clone(),
-        pin_mock.clone(),
-        Ticker::default(),
-        &c,
-        &FlatRoad,
-    );
+    let (mut node, mut spi_mock, mut pin_mock) = mocked(&c, &spi, &pin);
     assert_eq!(
         node.period(),
         Ok(Period::Rejected(Reject::Frame(FrameError::SpinMode(7))))
@@ -320,14 +312,7 @@ fn a_failing_pin_is_counted_and_the_step_still_runs() {
         Pin::set(PinState::High).with_error(MockError::Io(std::io::ErrorKind::Other)),
         Pin::set(PinState::Low),
     ];
-    let (mut spi_mock, mut pin_mock) = (SpiMock::new(&spi), PinMock::new(&pin));
-    let mut node = Node::new(
-        spi_mock.clone(),
-        pin_mock.clone(),
-        Ticker::default(),
-        &c,
-        &FlatRoad,
-    );
+    let (mut node, mut spi_mock, mut pin_mock) = mocked(&c, &spi, &pin);
     assert!(matches!(node.period(), Ok(Period::Stepped { .. })));
     assert_eq!(node.counters().pin_errors, 1);
     spi_mock.done();

@@ -52,11 +52,10 @@
 //! [`replay`] holds the files of the QEMU replay: the recorded inputs and the firmware's trace.
 #![no_std]
 
-mod crc;
 pub mod replay;
 
-pub use crc::crc32;
 pub use fixed::types::{I16F16, I32F32};
+pub use ringtire::crc::crc32;
 
 use ringtire::reduced::{Flags, Input, Output, RoadProfile, Spin};
 

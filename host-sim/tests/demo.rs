@@ -10,6 +10,8 @@
     clippy::float_cmp
 )] // test code: a failed expectation is a test failure
 
+mod common;
+use common::FIGURES;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -54,25 +56,6 @@ fn swap(text: &str, from: &str, to: &str) -> String {
     );
     text.replacen(from, to, 1)
 }
-
-/// The figures the issue asks for, by file name.
-const FIGURES: [&str; 15] = [
-    "fig03-identification.svg",
-    "fig04-modes.svg",
-    "fig06-contributions.svg",
-    "fig07-dispersion.svg",
-    "fig-static.svg",
-    "fig10-envelopment-force.svg",
-    "fig11-envelopment-ratio.svg",
-    "fig13-cleat-fz-30kmh.svg",
-    "fig14-cleat-fx-30kmh.svg",
-    "fig13-spectra-30kmh.svg",
-    "fig17-waterfall-full.svg",
-    "fig17-waterfall-reduced.svg",
-    "fig17-peaks.svg",
-    "fig18-orbit-45kmh.svg",
-    "fig-step-time-histogram.svg",
-];
 
 const CSV: [&str; 6] = [
     "modal-impulse-full.csv",

@@ -210,40 +210,9 @@ impl BlobScalar for f64 {
     }
 }
 
-/// Incremental CRC-32 (IEEE 802.3: reflected, polynomial 0xEDB88320, init and final xor
-/// 0xFFFFFFFF), bitwise, no table.
-#[derive(Clone, Copy, Debug)]
-struct Crc32(u32);
-
-impl Crc32 {
-    const fn new() -> Self {
-        Crc32(0xFFFF_FFFF)
-    }
-
-    fn update(&mut self, bytes: &[u8]) {
-        let mut crc = self.0;
-        for &b in bytes {
-            crc ^= u32::from(b);
-            for _ in 0..8 {
-                let mask = (crc & 1).wrapping_neg();
-                crc = (crc >> 1) ^ (0xEDB8_8320 & mask);
-            }
-        }
-        self.0 = crc;
-    }
-
-    const fn finish(self) -> u32 {
-        !self.0
-    }
-}
-
-/// CRC-32 (IEEE 802.3, as zlib and PNG) of `bytes`.
-#[must_use]
-pub fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = Crc32::new();
-    c.update(bytes);
-    c.finish()
-}
+use crate::crc::Crc32;
+/// CRC-32 (IEEE 802.3, as zlib and PNG) of `bytes`: the blob's checksum.
+pub use crate::crc::crc32;
 
 /// Copies `src` to the start of `dst`, as far as both go (never panics).
 fn put(dst: &mut [u8], src: &[u8]) {
@@ -913,16 +882,6 @@ mod tests {
     fn set_crc(b: &mut [u8]) {
         let crc = crc32(&b[HEADER_LEN..]);
         b[24..28].copy_from_slice(&crc.to_le_bytes());
-    }
-
-    #[test]
-    fn crc32_check_value() {
-        assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
-        assert_eq!(crc32(b""), 0);
-        assert_eq!(
-            crc32(b"The quick brown fox jumps over the lazy dog"),
-            0x414F_A339
-        );
     }
 
     #[test]
