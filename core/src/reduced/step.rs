@@ -443,59 +443,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let j0 = j0.min(j1);
     for k in 0..N {
         let (ak, bk) = (ra[k], rb[k]);
-        let (an, bn) = (ak * c.inv_n[k], bk * c.inv_n[k]);
         let rot = c.nf[k] - c.inv_n[k];
         let (as_, bs) = (ak * rot, bk * rot);
         let (csk, snk) = (&c.cs[k], &c.sn[k]);
         for j in j0..j1 {
             wj[j] += ak * csk[j] + bk * snk[j];
-            vj[j] += bn * csk[j] - an * snk[j];
             sj[j] += bs * csk[j] - as_ * snk[j];
-        }
-    }
-    // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
-    // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
-    let mut wres = [T::ZERO; M];
-    let mut sres = [T::ZERO; M];
-    if load_abs > T::ZERO {
-        for (k, &f) in s.load.iter().enumerate() {
-            if f == T::ZERO {
-                continue;
-            }
-            // j >= k: distance j − k, rising.
-            let lo = k.max(j0);
-            if let (Some(w), Some(sl), Some(r), Some(rs)) = (
-                wres.get_mut(lo..j1),
-                sres.get_mut(lo..j1),
-                c.res.get(lo.saturating_sub(k)..),
-                c.res_slope.get(lo.saturating_sub(k)..),
-            ) {
-                for (((w, sl), r), rs) in w.iter_mut().zip(sl.iter_mut()).zip(r).zip(rs) {
-                    *w += f * *r;
-                    *sl += f * *rs;
-                }
-            }
-            // j < k: distance k − j, falling.
-            let hi = k.min(j1);
-            if j0 < hi
-                && let (Some(w), Some(sl), Some(r), Some(rs)) = (
-                    wres.get_mut(j0..hi),
-                    sres.get_mut(j0..hi),
-                    c.res.get((k + 1).saturating_sub(hi)..=k.saturating_sub(j0)),
-                    c.res_slope
-                        .get((k + 1).saturating_sub(hi)..=k.saturating_sub(j0)),
-                )
-            {
-                for (((w, sl), r), rs) in w
-                    .iter_mut()
-                    .zip(sl.iter_mut())
-                    .zip(r.iter().rev())
-                    .zip(rs.iter().rev())
-                {
-                    *w += f * *r;
-                    *sl -= f * *rs;
-                }
-            }
         }
     }
     // The radial sidewall force, tilted by the belt's rotation ψ = s/R, has a component along
@@ -509,14 +462,78 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let ws = wj[j] * sj[j];
         tilt += if rel > T::ZERO { ws } else { -ws };
     }
-    for j in 0..M {
-        s.load[j] = T::ZERO;
-        if j < j0 || j >= j1 {
-            s.shear[j] = T::ZERO;
-            continue;
+    // The elements that can reach the road, from their modal position: the residual
+    // flexibility moves each by at most res_max·Σ|F_k| (less a hair, for rounding), and the
+    // full check on each element's position below decides. Only these need the residual
+    // flexibility, the belt's velocity and the rays.
+    let res_bound = c.res_max * load_abs + T::from_f64(1e-5);
+    let may_touch = |j: usize| {
+        let er = rotated(c.er[j]);
+        let rw = r + (wj[j] - shrink);
+        pc[1] + rw * er[1] - res_bound * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread
+            <= road_top
+    };
+    let mut k0 = j1;
+    for j in j0..j1 {
+        if may_touch(j) {
+            k0 = j;
+            break;
         }
-        // Position first: an element whose tread cannot reach the road's highest point is
-        // skipped before its slope and velocity are summed.
+    }
+    let mut k1 = k0;
+    for j in (k0..j1).rev() {
+        if may_touch(j) {
+            k1 = j + 1;
+            break;
+        }
+    }
+    let (j0, j1) = (k0, k1);
+    // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
+    // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
+    let mut wres = [T::ZERO; M];
+    let mut sres = [T::ZERO; M];
+    if load_abs > T::ZERO {
+        // The kernels by signed distance d = j − k at [M + d]: C(|d|Δφ) and sgn(d)·C'(|d|Δφ).
+        let mut kern = [[T::ZERO; M]; 2];
+        let mut kern_slope = [[T::ZERO; M]; 2];
+        for d in 0..M {
+            kern[1][d] = c.res[d];
+            kern_slope[1][d] = c.res_slope[d];
+            if d > 0 {
+                kern[0][M - d] = c.res[d];
+                kern_slope[0][M - d] = -c.res_slope[d];
+            }
+        }
+        let (kern, kern_slope) = (kern.as_flattened(), kern_slope.as_flattened());
+        for (k, &f) in s.load.iter().enumerate() {
+            if f == T::ZERO {
+                continue;
+            }
+            let rows = (M + j0 - k)..(M + j1 - k);
+            if let (Some(w), Some(sl), Some(r), Some(rs)) = (
+                wres.get_mut(j0..j1),
+                sres.get_mut(j0..j1),
+                kern.get(rows.clone()),
+                kern_slope.get(rows),
+            ) {
+                for (((w, sl), r), rs) in w.iter_mut().zip(sl.iter_mut()).zip(r).zip(rs) {
+                    *w += f * *r;
+                    *sl += f * *rs;
+                }
+            }
+        }
+    }
+    // The belt's tangential displacement at those elements, along the tables' rows.
+    for k in 0..N {
+        let (an, bn) = (ra[k] * c.inv_n[k], rb[k] * c.inv_n[k]);
+        let (csk, snk) = (&c.cs[k], &c.sn[k]);
+        for j in j0..j1 {
+            vj[j] += bn * csk[j] - an * snk[j];
+        }
+    }
+    // Each element's belt point; an element whose tread cannot reach the road's highest point
+    // is skipped before its velocity is summed.
+    let point = |j: usize| {
         let (w, v) = (wj[j] - shrink + wres[j], vj[j]);
         let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
@@ -525,16 +542,58 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             pc[0] + rw * er[0] + v * et[0],
             pc[1] + rw * er[1] + v * et[1],
         ];
-        if p[1] - c.tread - half_arc * er[0].abs() > road_top {
+        let reaches = p[1] - c.tread - half_arc * er[0].abs() <= road_top;
+        (er, et, rw, v, p, reaches)
+    };
+    let mut k0 = j1;
+    for j in j0..j1 {
+        if point(j).5 {
+            k0 = j;
+            break;
+        }
+    }
+    let mut k1 = k0;
+    for j in (k0..j1).rev() {
+        if point(j).5 {
+            k1 = j + 1;
+            break;
+        }
+    }
+    let (j0, j1) = (k0, k1);
+    // Their radial and tangential velocity, along the tables' rows.
+    let mut wdj = [T::ZERO; M];
+    let mut vdj = [T::ZERO; M];
+    for k in 0..N {
+        let (ak, bk, inv_n) = (rva[k], rvb[k], c.inv_n[k]);
+        let (csk, snk) = (&c.cs[k], &c.sn[k]);
+        for j in j0..j1 {
+            wdj[j] += ak * csk[j] + bk * snk[j];
+            vdj[j] += (bk * csk[j] - ak * snk[j]) * inv_n;
+        }
+    }
+    // The rays' rotations from an element's centre, cos kε and sin kε (k = 1..SUB_HALF), as
+    // powers of (cos ε, sin ε), and their arc offsets kε.
+    let mut sub_rays = [(T::ONE, T::ZERO, T::ZERO); SUB_HALF];
+    let (mut ce, mut se) = (T::ONE, T::ZERO);
+    for (k, ray) in (1u32..).zip(sub_rays.iter_mut()) {
+        (ce, se) = (
+            ce * c.sub_cos - se * c.sub_sin,
+            se * c.sub_cos + ce * c.sub_sin,
+        );
+        *ray = (ce, se, c.sub_angle * T::from_u32(k));
+    }
+    for j in 0..M {
+        s.load[j] = T::ZERO;
+        if j < j0 || j >= j1 {
             s.shear[j] = T::ZERO;
             continue;
         }
-        let (mut wd, mut vd) = (T::ZERO, T::ZERO);
-        for k in 0..N {
-            let (cc, ss) = (c.cs[k][j], c.sn[k][j]);
-            wd += rva[k] * cc + rvb[k] * ss;
-            vd += (rvb[k] * cc - rva[k] * ss) * c.inv_n[k];
+        let (er, et, rw, v, p, reaches) = point(j);
+        if !reaches {
+            s.shear[j] = T::ZERO;
+            continue;
         }
+        let (wd, vd) = (wdj[j], vdj[j]);
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = sj[j] + sres[j];
         let wp = slope + v;
@@ -559,13 +618,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             compression = c.tread - d;
             hits += 1;
         }
-        let (mut ce, mut se) = (T::ONE, T::ZERO);
-        for k in 1..=SUB_HALF as u32 {
-            (ce, se) = (
-                ce * c.sub_cos - se * c.sub_sin,
-                se * c.sub_cos + ce * c.sub_sin,
-            );
-            let offset = c.sub_angle * T::from_u32(k);
+        for &(ce, se, offset) in &sub_rays {
             for sign in [T::ONE, -T::ONE] {
                 let sk = sign * se;
                 let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
@@ -706,6 +759,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         tension += c.tv[k] * s.a[k];
     }
     let tension = tension.max(c.fr_floor).min(T::ZERO);
+    // The belt's translation (n = 1) is relative to the accelerating spindle; the other modes
+    // subtract zero, exactly, and the loop has no branch.
+    let (mut frame_a, mut frame_b) = ([T::ZERO; N], [T::ZERO; N]);
+    if let (Some(fa), Some(fb)) = (frame_a.first_mut(), frame_b.first_mut()) {
+        (*fa, *fb) = (accel[1], accel[0]);
+    }
     for k in 0..N {
         let (kdt2, g) = super::coefficients::discrete_mode(
             (c.kw[k] + tension * c.gt[k] - c.h[k] * om2) * dt2,
@@ -714,13 +773,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let kk = kdt2 * c.inv_dt * c.inv_dt;
         let ns = c.nf[k] * omega_b;
         let (a, b, va, vb) = (s.a[k], s.b[k], s.va[k], s.vb[k]);
-        let mut fa = -kk * a - c.c[k] * (va + ns * b) + qa[k] * c.inv_m[k];
-        let mut fb = -kk * b - c.c[k] * (vb - ns * a) + qb[k] * c.inv_m[k];
-        if k == 0 {
-            // The belt's translation is relative to the accelerating spindle.
-            fa -= accel[1];
-            fb -= accel[0];
-        }
+        let fa = -kk * a - c.c[k] * (va + ns * b) + qa[k] * c.inv_m[k] - frame_a[k];
+        let fb = -kk * b - c.c[k] * (vb - ns * a) + qb[k] * c.inv_m[k] - frame_b[k];
         // Velocity update with the gyroscopic coupling at the midpoint (it does no work):
         // va' = va + dt(−G(vb + vb') + fa), vb' = vb + dt(G(va + va') + fb).
         let p = va - g * vb + dt * fa;
