@@ -487,7 +487,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             break;
         }
     }
-    let (j0, j1) = (k0, k1);
+    let j1 = k1.min(M);
+    let j0 = k0.min(j1);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
     // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
     let mut wres = [T::ZERO; M];
@@ -496,12 +497,11 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // The kernels by signed distance d = j − k at [M + d]: C(|d|Δφ) and sgn(d)·C'(|d|Δφ).
         let mut kern = [[T::ZERO; M]; 2];
         let mut kern_slope = [[T::ZERO; M]; 2];
-        for d in 0..M {
-            kern[1][d] = c.res[d];
-            kern_slope[1][d] = c.res_slope[d];
-            if d > 0 {
-                kern[0][M - d] = c.res[d];
-                kern_slope[0][M - d] = -c.res_slope[d];
+        kern[1] = c.res;
+        kern_slope[1] = c.res_slope;
+        for (d, (&r, &rs)) in c.res.iter().zip(&c.res_slope).enumerate().skip(1) {
+            if let (Some(k), Some(ks)) = (kern[0].get_mut(M - d), kern_slope[0].get_mut(M - d)) {
+                (*k, *ks) = (r, -rs);
             }
         }
         let (kern, kern_slope) = (kern.as_flattened(), kern_slope.as_flattened());
@@ -534,6 +534,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // Each element's belt point; an element whose tread cannot reach the road's highest point
     // is skipped before its velocity is summed.
     let point = |j: usize| {
+        // (j < M already: this lets the compiler see it.)
+        let j = j.min(M - 1);
         let (w, v) = (wj[j] - shrink + wres[j], vj[j]);
         let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
@@ -559,7 +561,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             break;
         }
     }
-    let (j0, j1) = (k0, k1);
+    let j1 = k1.min(M);
+    let j0 = k0.min(j1);
     // Their radial and tangential velocity, along the tables' rows.
     let mut wdj = [T::ZERO; M];
     let mut vdj = [T::ZERO; M];
