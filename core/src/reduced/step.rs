@@ -261,6 +261,32 @@ fn ray_distance<T: Float, R: RoadProfile<T> + ?Sized>(
     Some((lo + hi) * half)
 }
 
+/// The first and one past the last index of `lo..hi` (`hi <= M`) at which `reaches` holds, an
+/// empty range if it holds nowhere: the elements between are the ones to evaluate.
+#[inline]
+fn reach_range<const M: usize>(
+    lo: usize,
+    hi: usize,
+    reaches: impl Fn(usize) -> bool,
+) -> (usize, usize) {
+    let hi = hi.min(M);
+    let mut first = hi;
+    for j in lo..hi {
+        if reaches(j) {
+            first = j;
+            break;
+        }
+    }
+    let mut last = first;
+    for j in (first..hi).rev() {
+        if reaches(j) {
+            last = j + 1;
+            break;
+        }
+    }
+    (first.min(last), last)
+}
+
 fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_, T, R>) -> bool {
     let vmax = *c;
     let p = input.spindle_position;
@@ -415,32 +441,17 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let er = rotated(e);
         pc[1] + r * er[1] - bw * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread <= road_top
     };
-    let mut j0 = M;
-    for (j, e) in c.er.iter().enumerate() {
-        if may_reach(*e) {
-            j0 = j;
-            break;
-        }
-    }
-    let mut j1 = j0;
-    for (j, e) in c.er.iter().enumerate().rev() {
-        if j < j0 {
-            break;
-        }
-        if may_reach(*e) {
-            j1 = j + 1;
-            break;
-        }
-    }
-    // Radial and tangential belt displacement and the belt's slope at those elements, summed
-    // mode by mode along the tables' rows (contiguous, so the element loop vectorises where the
-    // target can): w_j = Σ a'cos nφ_j + b'sin nφ_j, v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n and
-    // s_j = w'_j − v_j = Σ (n − 1/n)(b'cos nφ_j − a'sin nφ_j).
+    let (j0, j1) = reach_range::<M>(0, M, |j| c.er.get(j).is_some_and(|e| may_reach(*e)));
+    // (Clamped here too, so that the compiler sees every index below M.)
+    let j1 = j1.min(M);
+    // Radial belt displacement and the belt's slope at those elements, summed mode by mode
+    // along the tables' rows (contiguous, so the element loop vectorises where the target
+    // can): w_j = Σ a'cos nφ_j + b'sin nφ_j and s_j = w'_j − v_j = Σ (n − 1/n)(b'cos nφ_j −
+    // a'sin nφ_j). The tangential displacement v_j = Σ (b'cos nφ_j − a'sin nφ_j)/n is summed
+    // below, where the road may be reached.
     let mut wj = [T::ZERO; M];
     let mut vj = [T::ZERO; M];
     let mut sj = [T::ZERO; M];
-    let j1 = j1.min(M);
-    let j0 = j0.min(j1);
     for k in 0..N {
         let (ak, bk) = (ra[k], rb[k]);
         let rot = c.nf[k] - c.inv_n[k];
@@ -473,22 +484,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         pc[1] + rw * er[1] - res_bound * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread
             <= road_top
     };
-    let mut k0 = j1;
-    for j in j0..j1 {
-        if may_touch(j) {
-            k0 = j;
-            break;
-        }
-    }
-    let mut k1 = k0;
-    for j in (k0..j1).rev() {
-        if may_touch(j) {
-            k1 = j + 1;
-            break;
-        }
-    }
-    let j1 = k1.min(M);
-    let j0 = k0.min(j1);
+    let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
+    let j1 = j1.min(M);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
     // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
     let mut wres = [T::ZERO; M];
@@ -547,22 +544,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let reaches = p[1] - c.tread - half_arc * er[0].abs() <= road_top;
         (er, et, rw, v, p, reaches)
     };
-    let mut k0 = j1;
-    for j in j0..j1 {
-        if point(j).5 {
-            k0 = j;
-            break;
-        }
-    }
-    let mut k1 = k0;
-    for j in (k0..j1).rev() {
-        if point(j).5 {
-            k1 = j + 1;
-            break;
-        }
-    }
-    let j1 = k1.min(M);
-    let j0 = k0.min(j1);
+    let (j0, j1) = reach_range::<M>(j0, j1, |j| point(j).5);
+    let j1 = j1.min(M);
     // Their radial and tangential velocity, along the tables' rows.
     let mut wdj = [T::ZERO; M];
     let mut vdj = [T::ZERO; M];
