@@ -474,8 +474,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         tilt += if rel > T::ZERO { ws } else { -ws };
     }
     // The elements that can reach the road, from their modal position: the residual
-    // flexibility moves each by at most res_max·Σ|F_k| (less a hair, for rounding), and the
-    // full check on each element's position below decides. Only these need the residual
+    // flexibility moves each by at most res_max·Σ|F_k| (taken 10 µm larger, for rounding), and
+    // the full check on each element's position below decides. Only these need the residual
     // flexibility, the belt's velocity and the rays.
     let res_bound = c.res_max * load_abs + T::from_f64(1e-5);
     let may_touch = |j: usize| {
