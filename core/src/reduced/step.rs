@@ -204,6 +204,38 @@ fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
     Some(len * p[1] / (p[1] - tip[1]))
 }
 
+/// The geometry of a contact element this step.
+#[derive(Clone, Copy, Default)]
+struct Geometry<T> {
+    /// Radial unit vector at the element (rotated to its place), ISO 8855 (x, z).
+    er: [T; 2],
+    /// Radius of the belt point, `R + w`, m.
+    rw: T,
+    /// Tangential belt displacement `v`, m.
+    v: T,
+    /// Belt point, m.
+    p: [T; 2],
+    /// Belt slope `s = w' − v`, m.
+    slope: T,
+    /// Outward belt normal.
+    nrm: [T; 2],
+}
+
+/// [`flat_ray_distance`] from the heights alone, without a branch: the distance along a ray
+/// from height `pz` to the tip at height `tz` (`len` long) to the plane z = 0, and whether the
+/// ray reaches it (the distance is meaningless where it does not).
+#[inline]
+fn flat_ray_z<T: Float>(pz: T, tz: T, len: T) -> (T, bool) {
+    // (Not `tz <= 0`: a NaN height counts as reaching, as in `flat_ray_distance`.)
+    let reaches = tz.partial_cmp(&T::ZERO) != Some(core::cmp::Ordering::Greater);
+    let d = if pz <= T::ZERO {
+        T::ZERO
+    } else {
+        len * pz / (pz - tz)
+    };
+    (d, reaches)
+}
+
 /// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
 /// `flat`: the caller knows the road is the plane z = 0 under the whole ray.
 #[inline]
@@ -568,64 +600,125 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         );
         *ray = (ce, se, c.sub_angle * T::from_u32(k));
     }
-    for j in 0..M {
-        s.load[j] = T::ZERO;
-        if j < j0 || j >= j1 {
-            s.shear[j] = T::ZERO;
-            continue;
-        }
+    // The elements' geometry, then the tread compression of each from its rays, then the
+    // forces: in three passes over the elements, so that the rays of the elements over a
+    // flat part of the road (all of them on a flat road) are found in one loop without a
+    // branch, which the compiler vectorises where the target can.
+    let mut geo = [Geometry::<T>::default(); M];
+    let mut reach = [false; M];
+    let mut flat = [false; M];
+    for j in j0..j1 {
         let (er, et, rw, v, p, reaches) = point(j);
-        if !reaches {
-            s.shear[j] = T::ZERO;
-            continue;
-        }
-        let (wd, vd) = (wdj[j], vdj[j]);
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = sj[j] + sres[j];
-        let wp = slope + v;
         let inv_len = T::ONE / (r * r + slope * slope).sqrt();
         let nrm = [
             (r * er[0] - slope * et[0]) * inv_len,
             (r * er[1] - slope * et[1]) * inv_len,
         ];
-        let tan = [-nrm[1], nrm[0]];
-        // Tread compression: the mean over SUB_RAYS rays spread evenly over the element's
-        // arc, at φ_j + k·ε (ε = Δφ/SUB_RAYS, |k| <= (SUB_RAYS − 1)/2), so that a road feature
-        // narrower than an element loads it in proportion to the part of its arc it covers.
-        // The belt between the rays is the tangent circle `R + w + w'·kε`; the rotations by
-        // kε come from powers of (cos ε, sin ε): no trigonometry.
-        let mut hits = 0u32;
-        let mut compression = T::ZERO;
         // One question to the road for the whole element: its rays start within half an arc
         // of the centre point and are a tread long, so they all lie within this span.
         let span = half_arc + c.tread;
-        let flat = input.road.flat_over(p[0] - span, p[0] + span);
-        if let Some(d) = ray_distance(input.road, flat, p, nrm, c.tread) {
-            compression = c.tread - d;
-            hits += 1;
+        if let (Some(g), Some(re), Some(fl)) = (geo.get_mut(j), reach.get_mut(j), flat.get_mut(j)) {
+            *g = Geometry {
+                er,
+                rw,
+                v,
+                p,
+                slope,
+                nrm,
+            };
+            *re = reaches;
+            *fl = reaches && input.road.flat_over(p[0] - span, p[0] + span);
+        }
+    }
+    // Tread compression: the sum over SUB_RAYS rays spread evenly over the element's arc, at
+    // φ_j + k·ε (ε = Δφ/SUB_RAYS, |k| <= (SUB_RAYS − 1)/2), so that a road feature narrower
+    // than an element loads it in proportion to the part of its arc it covers. The belt
+    // between the rays is the tangent circle `R + w + w'·kε`; the rotations by kε come from
+    // powers of (cos ε, sin ε): no trigonometry. First for every element as if the road were
+    // flat under it (only the rays' heights matter then), then again, ray by ray against the
+    // profile, for the elements that are not over a flat part.
+    let mut compression = [T::ZERO; M];
+    let mut hits = [0u32; M];
+    if let (Some(geo), Some(comp), Some(hit)) = (
+        geo.get(j0..j1),
+        compression.get_mut(j0..j1),
+        hits.get_mut(j0..j1),
+    ) {
+        for ((g, comp), hit) in geo.iter().zip(comp.iter_mut()).zip(hit.iter_mut()) {
+            let (er, nrm) = (g.er, g.nrm);
+            let et = [er[1], -er[0]];
+            let wp = g.slope + g.v;
+            let (d, h) = flat_ray_z(g.p[1], g.p[1] + c.tread * nrm[1], c.tread);
+            let mut sum = if h { c.tread - d } else { T::ZERO };
+            let mut count = u32::from(h);
+            for &(ce, se, offset) in &sub_rays {
+                for sign in [T::ONE, -T::ONE] {
+                    let sk = sign * se;
+                    let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
+                    let rws = g.rw + wp * sign * offset;
+                    let pz = pc[1] + rws * ers[1] + g.v * -ers[0];
+                    let nz = nrm[1] * ce - nrm[0] * sk;
+                    let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
+                    sum += if h { c.tread - d } else { T::ZERO };
+                    count += u32::from(h);
+                }
+            }
+            *comp = sum;
+            *hit = count;
+        }
+    }
+    for j in j0..j1 {
+        let (Some(g), Some(&re), Some(&fl)) = (geo.get(j), reach.get(j), flat.get(j)) else {
+            continue;
+        };
+        if !re || fl {
+            continue;
+        }
+        let (er, nrm, p) = (g.er, g.nrm, g.p);
+        let et = [er[1], -er[0]];
+        let wp = g.slope + g.v;
+        let mut count = 0u32;
+        let mut sum = T::ZERO;
+        if let Some(d) = ray_distance(input.road, false, p, nrm, c.tread) {
+            sum = c.tread - d;
+            count += 1;
         }
         for &(ce, se, offset) in &sub_rays {
             for sign in [T::ONE, -T::ONE] {
                 let sk = sign * se;
                 let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
                 let ets = [ers[1], -ers[0]];
-                let rws = rw + wp * sign * offset;
+                let rws = g.rw + wp * sign * offset;
                 let ps = [
-                    pc[0] + rws * ers[0] + v * ets[0],
-                    pc[1] + rws * ers[1] + v * ets[1],
+                    pc[0] + rws * ers[0] + g.v * ets[0],
+                    pc[1] + rws * ers[1] + g.v * ets[1],
                 ];
                 let ns = [nrm[0] * ce + nrm[1] * sk, nrm[1] * ce - nrm[0] * sk];
-                if let Some(d) = ray_distance(input.road, flat, ps, ns, c.tread) {
-                    compression += c.tread - d;
-                    hits += 1;
+                if let Some(d) = ray_distance(input.road, false, ps, ns, c.tread) {
+                    sum += c.tread - d;
+                    count += 1;
                 }
             }
         }
-        if hits == 0 {
+        if let (Some(comp), Some(hit)) = (compression.get_mut(j), hits.get_mut(j)) {
+            (*comp, *hit) = (sum, count);
+        }
+    }
+    for j in 0..M {
+        s.load[j] = T::ZERO;
+        if j < j0 || j >= j1 || !reach[j] || hits[j] == 0 {
             s.shear[j] = T::ZERO;
             continue;
         }
-        let dist = c.tread - compression * T::from_f64(1.0 / SUB_RAYS as f64);
+        let Geometry {
+            er, rw, slope, nrm, ..
+        } = geo[j];
+        let et = [er[1], -er[0]];
+        let tan = [-nrm[1], nrm[0]];
+        let (wd, vd) = (wdj[j], vdj[j]);
+        let dist = c.tread - compression[j] * T::from_f64(1.0 / SUB_RAYS as f64);
         // Material velocity of the belt point. The inextensible belt's material moves along
         // the belt at Ω·R: its tangential part is Ω(R + w + v') = Ω·R·√(1 − ψ²) ≈
         // Ω(R − s²/(2R)) with the belt's rotation ψ = s/R to second order (the modes' linear
@@ -645,7 +738,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             continue;
         }
         contacts += 1;
-        contact_rays += hits;
+        contact_rays += hits[j];
         let slide = vel[0] * tan[0] + vel[1] * tan[1];
         let u = s.shear[j];
         let trial = c.ks * u + c.csh * slide;
