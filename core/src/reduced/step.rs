@@ -319,6 +319,57 @@ fn reach_range<const M: usize>(
     (first.min(last), last)
 }
 
+/// Elements whose modal sums are kept in registers over the modes at once.
+const BLOCK: usize = 8;
+
+/// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
+/// summed from zero in mode order into `out`, which holds zeros; the table rows are read `BLOCK` elements at a time with
+/// the sums held over the modes (a block may reach past `j0..j1` and fill a few more).
+#[inline(always)]
+fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
+    cs: &[[T; M]; N],
+    sn: &[[T; M]; N],
+    j0: usize,
+    j1: usize,
+    mut out: [&mut [T; M]; K],
+    term: impl Fn(usize, T, T) -> [T; K],
+) {
+    if M < BLOCK {
+        for (k, (csk, snk)) in cs.iter().zip(sn).enumerate() {
+            for j in j0..j1.min(M) {
+                let t = term(k, csk[j], snk[j]);
+                for (o, t) in out.iter_mut().zip(t) {
+                    o[j] += t;
+                }
+            }
+        }
+        return;
+    }
+    let mut j = j0;
+    while j < j1 {
+        let base = j.min(M - BLOCK);
+        let mut acc = [[T::ZERO; BLOCK]; K];
+        for (k, (csk, snk)) in cs.iter().zip(sn).enumerate() {
+            if let (Some(c), Some(s)) = (csk.get(base..base + BLOCK), snk.get(base..base + BLOCK)) {
+                for l in 0..BLOCK {
+                    let t = term(k, c[l], s[l]);
+                    for (a, t) in acc.iter_mut().zip(t) {
+                        a[l] += t;
+                    }
+                }
+            }
+        }
+        for (o, a) in out.iter_mut().zip(&acc) {
+            if let Some(o) = o.get_mut(base..base + BLOCK) {
+                for (o, a) in o.iter_mut().zip(a) {
+                    *o = *a;
+                }
+            }
+        }
+        j = base + BLOCK;
+    }
+}
+
 fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_, T, R>) -> bool {
     let vmax = *c;
     let p = input.spindle_position;
@@ -484,16 +535,14 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut wj = [T::ZERO; M];
     let mut vj = [T::ZERO; M];
     let mut sj = [T::ZERO; M];
+    let (mut as_, mut bs) = ([T::ZERO; N], [T::ZERO; N]);
     for k in 0..N {
-        let (ak, bk) = (ra[k], rb[k]);
         let rot = c.nf[k] - c.inv_n[k];
-        let (as_, bs) = (ak * rot, bk * rot);
-        let (csk, snk) = (&c.cs[k], &c.sn[k]);
-        for j in j0..j1 {
-            wj[j] += ak * csk[j] + bk * snk[j];
-            sj[j] += bs * csk[j] - as_ * snk[j];
-        }
+        (as_[k], bs[k]) = (ra[k] * rot, rb[k] * rot);
     }
+    modal_sums(&c.cs, &c.sn, j0, j1, [&mut wj, &mut sj], |k, cs, sn| {
+        [ra[k] * cs + rb[k] * sn, bs[k] * cs - as_[k] * sn]
+    });
     // The radial sidewall force, tilted by the belt's rotation ψ = s/R, has a component along
     // the belt that the tension carries: dT/dφ ⊃ K_R·w·ψ. Concentrated where the belt bends
     // into the footprint; it raises the tension at the bottom over its mean by
@@ -534,32 +583,43 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             }
         }
         let (kern, kern_slope) = (kern.as_flattened(), kern_slope.as_flattened());
-        for (k, &f) in s.load.iter().enumerate() {
-            if f == T::ZERO {
-                continue;
-            }
-            let rows = (M + j0 - k)..(M + j1 - k);
-            if let (Some(w), Some(sl), Some(r), Some(rs)) = (
-                wres.get_mut(j0..j1),
-                sres.get_mut(j0..j1),
-                kern.get(rows.clone()),
-                kern_slope.get(rows),
-            ) {
-                for (((w, sl), r), rs) in w.iter_mut().zip(sl.iter_mut()).zip(r).zip(rs) {
-                    *w += f * *r;
-                    *sl += f * *rs;
+        // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads.
+        let block = BLOCK.min(M);
+        let mut j = j0;
+        while j < j1 {
+            let base = j.min(M - block);
+            let (mut acc_w, mut acc_s) = ([T::ZERO; BLOCK], [T::ZERO; BLOCK]);
+            for (k, &f) in s.load.iter().enumerate() {
+                if f == T::ZERO {
+                    continue;
+                }
+                let rows = (M + base - k)..(M + base - k + block);
+                if let (Some(r), Some(rs)) = (kern.get(rows.clone()), kern_slope.get(rows)) {
+                    for (((w, sl), r), rs) in acc_w.iter_mut().zip(&mut acc_s).zip(r).zip(rs) {
+                        *w += f * *r;
+                        *sl += f * *rs;
+                    }
                 }
             }
+            if let (Some(w), Some(sl)) = (
+                wres.get_mut(base..base + block),
+                sres.get_mut(base..base + block),
+            ) {
+                for ((w, sl), (aw, asl)) in w.iter_mut().zip(sl).zip(acc_w.iter().zip(&acc_s)) {
+                    (*w, *sl) = (*aw, *asl);
+                }
+            }
+            j = base + block;
         }
     }
     // The belt's tangential displacement at those elements, along the tables' rows.
+    let (mut an, mut bn) = ([T::ZERO; N], [T::ZERO; N]);
     for k in 0..N {
-        let (an, bn) = (ra[k] * c.inv_n[k], rb[k] * c.inv_n[k]);
-        let (csk, snk) = (&c.cs[k], &c.sn[k]);
-        for j in j0..j1 {
-            vj[j] += bn * csk[j] - an * snk[j];
-        }
+        (an[k], bn[k]) = (ra[k] * c.inv_n[k], rb[k] * c.inv_n[k]);
     }
+    modal_sums(&c.cs, &c.sn, j0, j1, [&mut vj], |k, cs, sn| {
+        [bn[k] * cs - an[k] * sn]
+    });
     // Each element's belt point; an element whose tread cannot reach the road's highest point
     // is skipped before its velocity is summed.
     let point = |j: usize| {
@@ -581,14 +641,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // Their radial and tangential velocity, along the tables' rows.
     let mut wdj = [T::ZERO; M];
     let mut vdj = [T::ZERO; M];
-    for k in 0..N {
-        let (ak, bk, inv_n) = (rva[k], rvb[k], c.inv_n[k]);
-        let (csk, snk) = (&c.cs[k], &c.sn[k]);
-        for j in j0..j1 {
-            wdj[j] += ak * csk[j] + bk * snk[j];
-            vdj[j] += (bk * csk[j] - ak * snk[j]) * inv_n;
-        }
-    }
+    modal_sums(&c.cs, &c.sn, j0, j1, [&mut wdj, &mut vdj], |k, cs, sn| {
+        [
+            rva[k] * cs + rvb[k] * sn,
+            (rvb[k] * cs - rva[k] * sn) * c.inv_n[k],
+        ]
+    });
     // The rays' rotations from an element's centre, cos kε and sin kε (k = 1..SUB_HALF), as
     // powers of (cos ε, sin ε), and their arc offsets kε.
     let mut sub_rays = [(T::ONE, T::ZERO, T::ZERO); SUB_HALF];
