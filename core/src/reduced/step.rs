@@ -694,16 +694,25 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // φ_j + k·ε (ε = Δφ/SUB_RAYS, |k| <= (SUB_RAYS − 1)/2), so that a road feature narrower
     // than an element loads it in proportion to the part of its arc it covers. The belt
     // between the rays is the tangent circle `R + w + w'·kε`; the rotations by kε come from
-    // powers of (cos ε, sin ε): no trigonometry. First for every element as if the road were
-    // flat under it (only the rays' heights matter then), then again, ray by ray against the
-    // profile, for the elements that are not over a flat part.
+    // powers of (cos ε, sin ε): no trigonometry. Over a flat part of the road only the rays'
+    // heights matter, and the elements there are done in one pass without a branch.
     let mut compression = [T::ZERO; M];
     let mut hits = [0u32; M];
-    if let (Some(geo), Some(comp), Some(hit)) = (
-        geo.get(j0..j1),
-        compression.get_mut(j0..j1),
-        hits.get_mut(j0..j1),
-    ) {
+    // The elements from the first to the last that reach the road but are not over a flat
+    // part (a road feature under the footprint) go ray by ray; the others at either side of
+    // them in one pass each.
+    let (p0, p1) = reach_range::<M>(j0, j1, |j| {
+        reach.get(j).is_some_and(|r| *r) && flat.get(j).is_some_and(|f| !*f)
+    });
+    let (p0, p1) = (p0.min(j1), p1.min(j1));
+    for (lo, hi) in [(j0, p0), (p1, j1)] {
+        let (Some(geo), Some(comp), Some(hit)) = (
+            geo.get(lo..hi),
+            compression.get_mut(lo..hi),
+            hits.get_mut(lo..hi),
+        ) else {
+            continue;
+        };
         for ((g, comp), hit) in geo.iter().zip(comp.iter_mut()).zip(hit.iter_mut()) {
             let (er, nrm) = (g.er, g.nrm);
             let et = [er[1], -er[0]];
@@ -727,11 +736,11 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             *hit = count;
         }
     }
-    for j in j0..j1 {
-        let (Some(g), Some(&re), Some(&fl)) = (geo.get(j), reach.get(j), flat.get(j)) else {
+    for j in p0..p1 {
+        let (Some(g), Some(&re)) = (geo.get(j), reach.get(j)) else {
             continue;
         };
-        if !re || fl {
+        if !re {
             continue;
         }
         let (er, nrm, p) = (g.er, g.nrm, g.p);
@@ -739,6 +748,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let wp = g.slope + g.v;
         let mut count = 0u32;
         let mut sum = T::ZERO;
+        // (An element over a flat part between two that are not gives the same sums here:
+        // each ray asks the road whether it is flat under it.)
         if let Some(d) = ray_distance(input.road, false, p, nrm, c.tread) {
             sum = c.tread - d;
             count += 1;
