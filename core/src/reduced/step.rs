@@ -204,20 +204,17 @@ fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
     Some(len * p[1] / (p[1] - tip[1]))
 }
 
-/// The geometry of a contact element this step.
+/// The geometry of a contact element this step (with its radial direction and tangential
+/// displacement, which the step has at hand).
 #[derive(Clone, Copy, Default)]
 struct Geometry<T> {
-    /// Radial unit vector at the element (rotated to its place), ISO 8855 (x, z).
-    er: [T; 2],
     /// Radius of the belt point, `R + w`, m.
     rw: T,
-    /// Tangential belt displacement `v`, m.
-    v: T,
-    /// Belt point, m.
-    p: [T; 2],
+    /// Height of the belt point, m (ISO 8855 z).
+    pz: T,
     /// Belt slope `s = w' − v`, m.
     slope: T,
-    /// Outward belt normal.
+    /// Outward belt normal, (x, z).
     nrm: [T; 2],
 }
 
@@ -666,7 +663,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut reach = [false; M];
     let mut flat = [false; M];
     for j in j0..j1 {
-        let (er, et, rw, v, p, reaches) = point(j);
+        let (er, et, rw, _, p, reaches) = point(j);
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = sj[j] + sres[j];
         let inv_len = T::ONE / (r * r + slope * slope).sqrt();
@@ -679,10 +676,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let span = half_arc + c.tread;
         if let (Some(g), Some(re), Some(fl)) = (geo.get_mut(j), reach.get_mut(j), flat.get_mut(j)) {
             *g = Geometry {
-                er,
                 rw,
-                v,
-                p,
+                pz: p[1],
                 slope,
                 nrm,
             };
@@ -706,18 +701,21 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     });
     let (p0, p1) = (p0.min(j1), p1.min(j1));
     for (lo, hi) in [(j0, p0), (p1, j1)] {
-        let (Some(geo), Some(comp), Some(hit)) = (
+        let (Some(geo), Some(er), Some(v), Some(comp), Some(hit)) = (
             geo.get(lo..hi),
+            c.er.get(lo..hi),
+            vj.get(lo..hi),
             compression.get_mut(lo..hi),
             hits.get_mut(lo..hi),
         ) else {
             continue;
         };
-        for ((g, comp), hit) in geo.iter().zip(comp.iter_mut()).zip(hit.iter_mut()) {
-            let (er, nrm) = (g.er, g.nrm);
+        let rows = geo.iter().zip(er).zip(v);
+        for (((g, er), &v), (comp, hit)) in rows.zip(comp.iter_mut().zip(hit.iter_mut())) {
+            let (er, nrm) = (rotated(*er), g.nrm);
             let et = [er[1], -er[0]];
-            let wp = g.slope + g.v;
-            let (d, h) = flat_ray_z(g.p[1], g.p[1] + c.tread * nrm[1], c.tread);
+            let wp = g.slope + v;
+            let (d, h) = flat_ray_z(g.pz, g.pz + c.tread * nrm[1], c.tread);
             let mut sum = if h { c.tread - d } else { T::ZERO };
             let mut count = u32::from(h);
             for &(ce, se, offset) in &sub_rays {
@@ -725,7 +723,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                     let sk = sign * se;
                     let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
                     let rws = g.rw + wp * sign * offset;
-                    let pz = pc[1] + rws * ers[1] + g.v * -ers[0];
+                    let pz = pc[1] + rws * ers[1] + v * -ers[0];
                     let nz = nrm[1] * ce - nrm[0] * sk;
                     let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
                     sum += if h { c.tread - d } else { T::ZERO };
@@ -737,15 +735,21 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         }
     }
     for j in p0..p1 {
-        let (Some(g), Some(&re)) = (geo.get(j), reach.get(j)) else {
+        let (Some(g), Some(&re), Some(er), Some(&v)) =
+            (geo.get(j), reach.get(j), c.er.get(j), vj.get(j))
+        else {
             continue;
         };
         if !re {
             continue;
         }
-        let (er, nrm, p) = (g.er, g.nrm, g.p);
+        let (er, nrm) = (rotated(*er), g.nrm);
         let et = [er[1], -er[0]];
-        let wp = g.slope + g.v;
+        let p = [
+            pc[0] + g.rw * er[0] + v * et[0],
+            pc[1] + g.rw * er[1] + v * et[1],
+        ];
+        let wp = g.slope + v;
         let mut count = 0u32;
         let mut sum = T::ZERO;
         // (An element over a flat part between two that are not gives the same sums here:
@@ -761,8 +765,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                 let ets = [ers[1], -ers[0]];
                 let rws = g.rw + wp * sign * offset;
                 let ps = [
-                    pc[0] + rws * ers[0] + g.v * ets[0],
-                    pc[1] + rws * ers[1] + g.v * ets[1],
+                    pc[0] + rws * ers[0] + v * ets[0],
+                    pc[1] + rws * ers[1] + v * ets[1],
                 ];
                 let ns = [nrm[0] * ce + nrm[1] * sk, nrm[1] * ce - nrm[0] * sk];
                 if let Some(d) = ray_distance(input.road, false, ps, ns, c.tread) {
@@ -781,9 +785,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             s.shear[j] = T::ZERO;
             continue;
         }
-        let Geometry {
-            er, rw, slope, nrm, ..
-        } = geo[j];
+        let Geometry { rw, slope, nrm, .. } = geo[j];
+        let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
         let tan = [-nrm[1], nrm[0]];
         let (wd, vd) = (wdj[j], vdj[j]);
