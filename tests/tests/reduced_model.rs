@@ -8,7 +8,8 @@
 )] // test code
 
 use ringtire::reduced::{
-    CoefficientError, Coefficients, Flags, FlatRoad, Input, Output, Spin, State, TireParams, step,
+    CoefficientError, Coefficients, Flags, FlatRoad, Input, Output, RoadProfile, Spin, State,
+    TireParams, step,
 };
 use ringtire::{Formulation, Ring, dispersion, hz_to_rad_s, rad_s_to_hz};
 use ringtire_host_sim::reduced_host::params_from_tire;
@@ -124,7 +125,16 @@ fn steady_rolling_on_a_flat_road_is_steady() {
 /// Rolls the default model free at 30 km/h on a flat road, 14.5 mm below the unloaded radius
 /// (about 4400 N), from a settled start (the first 0.4 s heavily damped); `each` sees every
 /// step's index, state and output.
-fn roll_on_flat(steps: u32, mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>)) {
+fn roll_on_flat(steps: u32, each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>)) {
+    roll_on(&FlatRoad, steps, each);
+}
+
+/// As [`roll_on_flat`], on `road`.
+fn roll_on(
+    road: &dyn RoadProfile<f64>,
+    steps: u32,
+    mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>),
+) {
     let (p, r0) = params();
     let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
     let mut settling = p;
@@ -142,11 +152,62 @@ fn roll_on_flat(steps: u32, mut each: impl FnMut(u32, &State<f64, N, M>, &Output
                 Spin::Torque(0.0)
             },
             friction: 1.0,
-            road: &FlatRoad,
+            road,
         };
         let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
         each(i, &s, &o);
     }
+}
+
+/// The plane z = 0, but never said to be flat: every ray is marched against it and the
+/// crossing found by bisection, as over a road feature.
+struct LevelProfile;
+
+impl RoadProfile<f64> for LevelProfile {
+    fn height(&self, _x: f64) -> f64 {
+        0.0
+    }
+    fn max_height(&self) -> f64 {
+        0.0
+    }
+}
+
+/// The step finds the rays of the elements over a flat part of the road from their heights
+/// alone, in one pass; over a road feature it marches each ray against the profile. On the
+/// plane z = 0 presented both ways the two must give the same forces, to the bisection's
+/// resolution (the ray's 21 mm in 8 samples, then 10 halvings: 2.6 um per ray, against a
+/// 14.5 mm deflection), and the same contact length to within one element's arc (an element
+/// at the footprint's edge, its force near zero, may count in one and not in the other).
+#[test]
+fn flat_road_rays_agree_with_rays_marched_against_the_profile() {
+    let mut flat = Vec::new();
+    roll_on_flat(12_000, |i, _, o| {
+        if i >= 8_000 {
+            flat.push(*o);
+        }
+    });
+    let mut marched = Vec::new();
+    roll_on(&LevelProfile, 12_000, |i, _, o| {
+        if i >= 8_000 {
+            marched.push(*o);
+        }
+    });
+    let (p, _) = params();
+    let arc = p.belt_radius * 2.0 * p.footprint_half_angle / (M - 1) as f64;
+    let (mut dz, mut dx, mut dl) = (0.0f64, 0.0f64, 0.0f64);
+    for (a, b) in flat.iter().zip(&marched) {
+        assert!(a.flags.has(Flags::CONTACT) && b.flags.has(Flags::CONTACT));
+        dz = dz.max((a.fz - b.fz).abs() / a.fz);
+        dx = dx.max((a.fx - b.fx).abs());
+        dl = dl.max((a.contact_length - b.contact_length).abs());
+    }
+    // Measured: 4.5e-6 of Fz, 0.014 N of Fx, 7 of 9 rays of one element.
+    assert!(dz < 1e-4, "Fz differs by {dz} of it");
+    assert!(dx < 0.5, "Fx differs by {dx} N");
+    assert!(
+        dl <= arc * (1.0 + 1e-9),
+        "contact length differs by {dl} m (arc {arc} m)"
+    );
 }
 
 fn settle<T: ringtire::float::Float>(
