@@ -320,8 +320,9 @@ fn reach_range<const M: usize>(
 const BLOCK: usize = 8;
 
 /// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
-/// summed from zero in mode order into `out`, which holds zeros; the table rows are read `BLOCK` elements at a time with
-/// the sums held over the modes (a block may reach past `j0..j1` and fill a few more).
+/// summed from zero in mode order into `out`, which holds zeros. The table rows are read
+/// `BLOCK` elements at a time with the sums held over the modes; a block may reach past
+/// `j0..j1` and fill a few more elements, with the same sums.
 #[inline(always)]
 fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
     cs: &[[T; M]; N],
@@ -656,8 +657,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         *ray = (ce, se, c.sub_angle * T::from_u32(k));
     }
     // The elements' geometry, then the tread compression of each from its rays, then the
-    // forces: in three passes over the elements, so that the rays of the elements over a
-    // flat part of the road (all of them on a flat road) are found in one loop without a
+    // forces, each over all the elements in turn, so that the rays of the elements over a
+    // flat part of the road (all of them on a flat road) are found in a loop without a
     // branch, which the compiler vectorises where the target can.
     let mut geo = [Geometry::<T>::default(); M];
     let mut reach = [false; M];
