@@ -233,20 +233,16 @@ fn flat_ray_z<T: Float>(pz: T, tz: T, len: T) -> (T, bool) {
     (d, reaches)
 }
 
-/// Distance along the ray `p + s·n` (0 <= s <= len) to the road, if the ray reaches it.
-/// `flat`: the caller knows the road is the plane z = 0 under the whole ray.
+/// Distance along the ray `p + s·n` (0 <= s <= len) to the road profile, if the ray reaches
+/// it (the plane z = 0 where the road says it is flat under the ray).
 #[inline]
 fn ray_distance<T: Float, R: RoadProfile<T> + ?Sized>(
     road: &R,
-    flat: bool,
     p: [T; 2],
     n: [T; 2],
     len: T,
 ) -> Option<T> {
     let tip = [p[0] + len * n[0], p[1] + len * n[1]];
-    if flat {
-        return flat_ray_distance(p, tip, len);
-    }
     let (x0, x1) = if p[0] < tip[0] {
         (p[0], tip[0])
     } else {
@@ -755,7 +751,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let mut sum = T::ZERO;
         // (An element over a flat part between two that are not gives the same sums here:
         // each ray asks the road whether it is flat under it.)
-        if let Some(d) = ray_distance(input.road, false, p, nrm, c.tread) {
+        if let Some(d) = ray_distance(input.road, p, nrm, c.tread) {
             sum = c.tread - d;
             count += 1;
         }
@@ -770,7 +766,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                     pc[1] + rws * ers[1] + v * ets[1],
                 ];
                 let ns = [nrm[0] * ce + nrm[1] * sk, nrm[1] * ce - nrm[0] * sk];
-                if let Some(d) = ray_distance(input.road, false, ps, ns, c.tread) {
+                if let Some(d) = ray_distance(input.road, ps, ns, c.tread) {
                     sum += c.tread - d;
                     count += 1;
                 }
