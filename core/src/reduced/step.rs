@@ -562,7 +562,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
     let j1 = j1.min(M);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
-    // (`res[0]` = `res_slope[0]` = 0), summed load by load along contiguous rows.
+    // (`res[0]` = `res_slope[0]` = 0), from contiguous kernel rows.
     let mut wres = [T::ZERO; M];
     let mut sres = [T::ZERO; M];
     if load_abs > T::ZERO {
@@ -628,9 +628,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             pc[1] + rw * er[1] + v * et[1],
         ];
         let reaches = p[1] - c.tread - half_arc * er[0].abs() <= road_top;
-        (er, et, rw, v, p, reaches)
+        (er, et, rw, p, reaches)
     };
-    let (j0, j1) = reach_range::<M>(j0, j1, |j| point(j).5);
+    let (j0, j1) = reach_range::<M>(j0, j1, |j| point(j).4);
     let j1 = j1.min(M);
     // Their radial and tangential velocity, along the tables' rows.
     let mut wdj = [T::ZERO; M];
@@ -660,7 +660,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut reach = [false; M];
     let mut flat = [false; M];
     for j in j0..j1 {
-        let (er, et, rw, _, p, reaches) = point(j);
+        let (er, et, rw, p, reaches) = point(j);
         // Belt slope s = w' − v: outward normal ∝ R·e_r − s·e_t, tangent ∝ R·e_t + s·e_r.
         let slope = sj[j] + sres[j];
         let inv_len = T::ONE / (r * r + slope * slope).sqrt();
