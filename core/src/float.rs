@@ -1,7 +1,8 @@
 //! The floating-point types the real-time model runs on: `f32` and `f64`.
 //!
 //! Every operation the step uses is IEEE-754 basic arithmetic or a correctly rounded square
-//! root (from `libm`), so the same inputs give the same bits on every target. No fused
+//! root (from `libm`, or from the standard library with the `std` feature), so the same inputs
+//! give the same bits on every target. No fused
 //! multiply-add is used (Rust never fuses on its own).
 
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -73,7 +74,18 @@ impl Float for f32 {
     }
     #[inline]
     fn sqrt(self) -> Self {
-        libm::sqrtf(self)
+        // With `std` (the host), the compiler's own square root: it emits the target's
+        // instruction in the encoding of the rest of the code (VEX where AVX is enabled, which
+        // libm's inline SSE `sqrt` is not: mixing the two stalls). Without it, libm's. Both are
+        // the correctly rounded IEEE-754 square root, so the bits are the same.
+        #[cfg(any(test, feature = "std"))]
+        {
+            f32::sqrt(self)
+        }
+        #[cfg(not(any(test, feature = "std")))]
+        {
+            libm::sqrtf(self)
+        }
     }
     #[inline]
     fn abs(self) -> Self {
@@ -112,7 +124,18 @@ impl Float for f64 {
     }
     #[inline]
     fn sqrt(self) -> Self {
-        libm::sqrt(self)
+        // With `std` (the host), the compiler's own square root: it emits the target's
+        // instruction in the encoding of the rest of the code (VEX where AVX is enabled, which
+        // libm's inline SSE `sqrt` is not: mixing the two stalls). Without it, libm's. Both are
+        // the correctly rounded IEEE-754 square root, so the bits are the same.
+        #[cfg(any(test, feature = "std"))]
+        {
+            f64::sqrt(self)
+        }
+        #[cfg(not(any(test, feature = "std")))]
+        {
+            libm::sqrt(self)
+        }
     }
     #[inline]
     fn abs(self) -> Self {
