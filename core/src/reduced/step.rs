@@ -168,19 +168,34 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
     }
 
     fn is_finite(&self) -> bool {
-        let mut s = self.theta
-            + self.theta_rate
-            + self.spin
-            + self.grid_offset
-            + self.prev_velocity[0]
-            + self.prev_velocity[1];
-        for k in 0..N {
-            s += self.a[k] + self.b[k] + self.va[k] + self.vb[k];
+        // x·0 is 0 for a finite x and NaN otherwise, so these sums are all 0 exactly when every
+        // field is finite, in any order and with no overflow: BLOCK independent sums, which
+        // vectorise.
+        let scalars = [
+            self.theta,
+            self.theta_rate,
+            self.spin,
+            self.grid_offset,
+            self.prev_velocity[0],
+            self.prev_velocity[1],
+        ];
+        let mut acc = [T::ZERO; BLOCK];
+        for field in [
+            &self.a[..],
+            &self.b,
+            &self.va,
+            &self.vb,
+            &self.shear,
+            &self.load,
+            &scalars,
+        ] {
+            for chunk in field.chunks(BLOCK) {
+                for (a, x) in acc.iter_mut().zip(chunk) {
+                    *a += *x * T::ZERO;
+                }
+            }
         }
-        for (u, f) in self.shear.iter().zip(&self.load) {
-            s += *u + *f;
-        }
-        s.is_finite()
+        acc.iter().all(|a| *a == T::ZERO)
     }
 }
 
@@ -494,6 +509,11 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mut contact_rays = 0u32;
     let r = c.r;
     let mu_s = input.friction;
+    // The least friction coefficient the law gives at any slip speed: μ_s·r for a sliding
+    // ratio r <= 1 (the fraction (1 − r)/(1 + |v|/v_s) is >= 0), and μ_s·(r + (1 − r)) at
+    // zero slip for r > 1. Every rounding in μ is monotone and μ_s >= 0 (`input_ok`), so the
+    // rounded μ is never below it.
+    let mu_least = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio).min(T::ZERO));
     let road_top = input.road.max_height();
     // The elements that cannot reach the road are found before any sums over the modes: with
     // |w| <= bw and |v| <= bv (the sums of the modes' |amplitudes|), element j's belt point lies
@@ -577,16 +597,18 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             }
         }
         let (kern, kern_slope) = (kern.as_flattened(), kern_slope.as_flattened());
-        // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads.
+        // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads, from
+        // the first loaded element to the last. (An unloaded one between them adds a zero
+        // product, ±0, which leaves every sum's bits as they are: a sum that starts at +0
+        // never becomes −0.)
+        let (k0, k1) = reach_range::<M>(0, M, |k| s.load.get(k).is_some_and(|f| *f != T::ZERO));
+        let loads = s.load.get(k0..k1).unwrap_or(&[]);
         let block = BLOCK.min(M);
         let mut j = j0;
         while j < j1 {
             let base = j.min(M - block);
             let (mut acc_w, mut acc_s) = ([T::ZERO; BLOCK], [T::ZERO; BLOCK]);
-            for (k, &f) in s.load.iter().enumerate() {
-                if f == T::ZERO {
-                    continue;
-                }
+            for (k, &f) in (k0..).zip(loads) {
                 let rows = (M + base - k)..(M + base - k + block);
                 if let (Some(r), Some(rs)) = (kern.get(rows.clone()), kern_slope.get(rows)) {
                     for (((w, sl), r), rs) in acc_w.iter_mut().zip(&mut acc_s).zip(r).zip(rs) {
@@ -811,9 +833,18 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let slide = vel[0] * tan[0] + vel[1] * tan[1];
         let u = s.shear[j];
         let trial = c.ks * u + c.csh * slide;
-        let mu = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio) / (T::ONE + slide.abs() * c.inv_vs));
-        let limit = mu * fn_;
-        let fs = if trial.abs() <= limit {
+        // Below the least limit the law gives the element sticks whatever its slip speed, and
+        // its friction coefficient (a division) is not needed. Exactly the same decision:
+        // `mu_least <= mu` holds after rounding too (see `mu_least`).
+        let stick_for_sure = trial.abs() <= mu_least * fn_;
+        let limit = if stick_for_sure {
+            T::ZERO
+        } else {
+            let mu =
+                mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio) / (T::ONE + slide.abs() * c.inv_vs));
+            mu * fn_
+        };
+        let fs = if stick_for_sure || trial.abs() <= limit {
             s.shear[j] = u + dt * slide;
             trial
         } else {
