@@ -1,6 +1,7 @@
 //! Prints a hash of every output bit of an f32, 10 kHz, 30 km/h cleat run of the reduced model
-//! (default N and M, free wheel). `.ci/run` runs it in debug and in release and compares: the
-//! real-time step must give the same bits whatever the optimisation.
+//! (default N and M, free wheel). `.ci/run` runs it in debug, in release and in a release built
+//! with `-C target-cpu=native`, and compares: the real-time step must give the same bits whatever
+//! the optimisation and the instruction set.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ringtire::float::Float;
