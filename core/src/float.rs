@@ -2,8 +2,8 @@
 //!
 //! Every operation the step uses is IEEE-754 basic arithmetic or a correctly rounded square
 //! root (from `libm`, or from the standard library with the `std` feature), so the same inputs
-//! give the same bits on every target. No fused
-//! multiply-add is used (Rust never fuses on its own).
+//! give the same bits on every target. No fused multiply-add is used (Rust never fuses on its
+//! own).
 
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
