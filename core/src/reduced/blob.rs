@@ -31,15 +31,15 @@ use crate::float::Float;
 /// The blob's first four bytes.
 pub const MAGIC: [u8; 4] = *b"RTCF";
 /// The format version written and accepted.
-pub const VERSION: u16 = 3;
+pub const VERSION: u16 = 4;
 /// Length of the header, bytes.
 pub const HEADER_LEN: usize = 32;
 
 /// Number of payload values of `Coefficients<_, N, M>`.
 const fn value_count(n: usize, m: usize) -> usize {
     // 8 scalars, 7 arrays of N, 3 scalars, gt and tv (N), 5 scalars, er (M×2), cs and sn
-    // (M×N), res and res_slope (M), 15 scalars.
-    8 + 7 * n + 3 + 2 * n + 5 + 2 * m + 2 * m * n + 2 * m + 15
+    // (M×N), res and res_slope (2×M), 15 scalars.
+    8 + 7 * n + 3 + 2 * n + 5 + 2 * m + 2 * m * n + 4 * m + 15
 }
 
 /// Why a blob could not be written or read.
@@ -272,8 +272,8 @@ const FIELD_NAMES: [(&str, ShapeOf); FIELDS] = [
     ("er", ShapeOf::MatrixTwo),
     ("cs", ShapeOf::MatrixM),
     ("sn", ShapeOf::MatrixM),
-    ("res", ShapeOf::Array),
-    ("res_slope", ShapeOf::Array),
+    ("res", ShapeOf::MatrixM),
+    ("res_slope", ShapeOf::MatrixM),
     ("res_max", ShapeOf::Scalar),
     ("kn", ShapeOf::Scalar),
     ("cn", ShapeOf::Scalar),
@@ -350,8 +350,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         er: [[T; 2]; M],
         cs: [[T; M]; N],
         sn: [[T; M]; N],
-        res: [T; M],
-        res_slope: [T; M],
+        res: [[T; M]; 2],
+        res_slope: [[T; M]; 2],
         res_max: T,
         kn: T,
         cn: T,
@@ -451,8 +451,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             self.er.as_flattened(),
             self.cs.as_flattened(),
             self.sn.as_flattened(),
-            &self.res,
-            &self.res_slope,
+            self.res.as_flattened(),
+            self.res_slope.as_flattened(),
             one(&self.res_max),
             one(&self.kn),
             one(&self.cn),
@@ -503,8 +503,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             self.er.as_flattened_mut(),
             self.cs.as_flattened_mut(),
             self.sn.as_flattened_mut(),
-            &mut self.res,
-            &mut self.res_slope,
+            self.res.as_flattened_mut(),
+            self.res_slope.as_flattened_mut(),
             one(&mut self.res_max),
             one(&mut self.kn),
             one(&mut self.cn),
@@ -698,8 +698,8 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
             [[z; 2]; M],
             [[z; M]; N],
             [[z; M]; N],
-            [z; M],
-            [z; M],
+            [[z; M]; 2],
+            [[z; M]; 2],
             z,
             z,
             z,
@@ -890,11 +890,11 @@ mod tests {
         assert_eq!(c.values().count(), value_count(N, M));
         assert_eq!(
             Coefficients::<f32, N, M>::blob_len(),
-            32 + 4 * (31 + 9 * N + 4 * M + 2 * M * N)
+            32 + 4 * (31 + 9 * N + 6 * M + 2 * M * N)
         );
         assert_eq!(
             Coefficients::<f64, N, M>::blob_len(),
-            32 + 8 * (31 + 9 * N + 4 * M + 2 * M * N)
+            32 + 8 * (31 + 9 * N + 6 * M + 2 * M * N)
         );
     }
 
@@ -902,7 +902,7 @@ mod tests {
         let c = coeffs::<T>();
         let b = blob::<T>();
         assert_eq!(&b[..4], b"RTCF");
-        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 3);
+        assert_eq!(u16::from_le_bytes([b[4], b[5]]), 4);
         assert_eq!(b[6], T::KIND);
         assert_eq!(b[7], 0);
         assert_eq!(u16::from_le_bytes([b[8], b[9]]), N as u16);

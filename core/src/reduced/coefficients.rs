@@ -144,12 +144,14 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) cs: [[T; M]; N],
     /// `sin(n·φ_j)`, mode-major as `cs`.
     pub(crate) sn: [[T; M]; N],
-    /// Residual flexibility between elements `k` apart, `C(kΔφ)`, m/N (`res[0]` = 0: an
-    /// element's own residual flexibility is in series with its tread, in `kn`).
-    pub(crate) res: [T; M],
-    /// Its slope `C'(kΔφ)`, m/(N·rad) (odd in the angle: element j's slope from element k's
-    /// load is `sgn(j − k)·res_slope[|j − k|]`).
-    pub(crate) res_slope: [T; M],
+    /// Residual flexibility between elements `d = j − k` apart, `C(|d|Δφ)`, m/N, by signed
+    /// distance: flattened, entry `M + d` (`−M < d < M`; row 1 is `d >= 0`, and the unused
+    /// entry 0 is zero), so that the step reads the kernel of `BLOCK` consecutive elements as
+    /// one contiguous row. `C(0)` is stored as 0: an element's own residual flexibility is in
+    /// series with its tread, in `kn`.
+    pub(crate) res: [[T; M]; 2],
+    /// Its slope `sgn(d)·C'(|d|Δφ)`, m/(N·rad) (odd in the angle), laid out as `res`.
+    pub(crate) res_slope: [[T; M]; 2],
     /// `max |res|`, m/N, for the step's bound on the belt's displacement.
     pub(crate) res_max: T,
     /// Tread radial stiffness per element, in series with the residual flexibility at the
@@ -490,8 +492,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             2.0 * n2 / (mb * (n2 + 1.0) * wn2)
         };
         let c_res: f64 = ((N + 1)..=RESIDUAL_MODES).map(comp).sum();
-        let mut res = [T::ZERO; M];
-        let mut res_slope = [T::ZERO; M];
+        let mut res = [[T::ZERO; M]; 2];
+        let mut res_slope = [[T::ZERO; M]; 2];
         let mut res_max = 0.0f64;
         for k in 1..M {
             let x = dphi * k as f64;
@@ -506,8 +508,9 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
                 (prev, cur) = (cur, two_c * cur - prev);
                 (sprev, scur) = (scur, two_c * scur - sprev);
             }
-            res[k] = T::from_f64(sum);
-            res_slope[k] = T::from_f64(slope);
+            // d = k at [1][k], d = −k at [0][M − k].
+            (res[1][k], res[0][M - k]) = (T::from_f64(sum), T::from_f64(sum));
+            (res_slope[1][k], res_slope[0][M - k]) = (T::from_f64(slope), T::from_f64(-slope));
             res_max = res_max.max(libm::fabs(sum));
         }
         let kn_tread = p.tread_radial_stiffness * area;
@@ -562,7 +565,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             rate_hz,
         };
         coeffs.check_stability(p, kn, p.tread_radial_damping * area)?;
-        let rho = coupling_radius::<M>(&coeffs.res, kn);
+        let rho = coupling_radius::<M>(&coeffs.res[1], kn);
         if rho.is_nan() || rho >= COUPLING_LIMIT {
             return Err(CoefficientError::ResidualCoupling(rho));
         }

@@ -582,21 +582,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
     let j1 = j1.min(M);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
-    // (`res[0]` = `res_slope[0]` = 0), from contiguous kernel rows.
+    // (both zero at j = k), from contiguous rows of the kernels by signed distance (`c.res`).
     let mut wres = [T::ZERO; M];
     let mut sres = [T::ZERO; M];
     if load_abs > T::ZERO {
         // The kernels by signed distance d = j − k at [M + d]: C(|d|Δφ) and sgn(d)·C'(|d|Δφ).
-        let mut kern = [[T::ZERO; M]; 2];
-        let mut kern_slope = [[T::ZERO; M]; 2];
-        kern[1] = c.res;
-        kern_slope[1] = c.res_slope;
-        for (d, (&r, &rs)) in c.res.iter().zip(&c.res_slope).enumerate().skip(1) {
-            if let (Some(k), Some(ks)) = (kern[0].get_mut(M - d), kern_slope[0].get_mut(M - d)) {
-                (*k, *ks) = (r, -rs);
-            }
-        }
-        let (kern, kern_slope) = (kern.as_flattened(), kern_slope.as_flattened());
+        let (kern, kern_slope) = (c.res.as_flattened(), c.res_slope.as_flattened());
         // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads, from
         // the first loaded element to the last. (An unloaded one between them adds a zero
         // product, ±0, which leaves every sum's bits as they are: a sum that starts at +0
