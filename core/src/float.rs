@@ -30,7 +30,10 @@ pub trait Float:
     fn from_f64(v: f64) -> Self;
     /// Conversion to f64 (exact).
     fn to_f64(self) -> f64;
-    /// Correctly rounded square root.
+    /// Correctly rounded square root. With `std` (the host) it is the standard library's: the
+    /// compiler emits the target's instruction in the encoding of the surrounding code (VEX
+    /// where AVX is enabled; libm's inline SSE `sqrt` is not, and mixing the two stalls).
+    /// Without it, libm's. Both are the IEEE-754 square root, so the bits are the same.
     fn sqrt(self) -> Self;
     /// Absolute value.
     fn abs(self) -> Self;
@@ -74,10 +77,7 @@ impl Float for f32 {
     }
     #[inline]
     fn sqrt(self) -> Self {
-        // With `std` (the host), the compiler's own square root: it emits the target's
-        // instruction in the encoding of the rest of the code (VEX where AVX is enabled, which
-        // libm's inline SSE `sqrt` is not: mixing the two stalls). Without it, libm's. Both are
-        // the correctly rounded IEEE-754 square root, so the bits are the same.
+        // (See `Float::sqrt`.)
         #[cfg(any(test, feature = "std"))]
         {
             f32::sqrt(self)
@@ -124,10 +124,7 @@ impl Float for f64 {
     }
     #[inline]
     fn sqrt(self) -> Self {
-        // With `std` (the host), the compiler's own square root: it emits the target's
-        // instruction in the encoding of the rest of the code (VEX where AVX is enabled, which
-        // libm's inline SSE `sqrt` is not: mixing the two stalls). Without it, libm's. Both are
-        // the correctly rounded IEEE-754 square root, so the bits are the same.
+        // (See `Float::sqrt`.)
         #[cfg(any(test, feature = "std"))]
         {
             f64::sqrt(self)

@@ -582,11 +582,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
     let j1 = j1.min(M);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
-    // (both zero at j = k), from contiguous rows of the kernels by signed distance (`c.res`).
+    // (both zero at j = k).
     let mut wres = [T::ZERO; M];
     let mut sres = [T::ZERO; M];
     if load_abs > T::ZERO {
-        // The kernels by signed distance d = j − k at [M + d]: C(|d|Δφ) and sgn(d)·C'(|d|Δφ).
+        // The kernels by signed distance d = j − k at [M + d] (`Coefficients::res`), so that a
+        // block of elements reads one contiguous row per load.
         let (kern, kern_slope) = (c.res.as_flattened(), c.res_slope.as_flattened());
         // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads, from
         // the first loaded element to the last. (An unloaded one between them adds a zero
