@@ -50,6 +50,11 @@ pub trait ReducedModel {
     fn set_settling(&mut self, on: bool);
     /// Back to rest.
     fn reset(&mut self);
+    /// Sets the wheel spinning at `spin` (rad/s) with the belt turning with it, as a tire
+    /// that was already rolling: the belt's shape and the modes stay as they are, and the next
+    /// step sees no spin acceleration (which a first step with `Spin::Speed` would put on the
+    /// belt's torsion, as a jolt).
+    fn start_rolling(&mut self, spin: f64);
     /// Time step, s.
     fn dt(&self) -> f64;
     /// `(N, M)`.
@@ -84,6 +89,10 @@ impl<const N: usize, const M: usize> ReducedModel for Sized_<N, M> {
     }
     fn reset(&mut self) {
         self.state = State::rest();
+    }
+    fn start_rolling(&mut self, spin: f64) {
+        self.state.spin = spin;
+        self.state.theta_rate = 0.0;
     }
     fn dt(&self) -> f64 {
         self.dynamic.dt()
@@ -139,12 +148,13 @@ pub fn build(p: &TireParams, rate_hz: f64, n: usize, m: usize) -> Result<Box<dyn
     }
 }
 
-/// Steps at a fixed spindle (no spin) with the settling coefficients until the vertical force
-/// is steady; returns the last output.
+/// Steps at a fixed spindle (no spin) with the settling coefficients, on a road of friction
+/// coefficient `friction`, until the vertical force is steady; returns the last output.
 pub fn settle_at(
     model: &mut dyn ReducedModel,
     road: &dyn RoadProfile<f64>,
     center: [f64; 2],
+    friction: f64,
 ) -> Output<f64> {
     model.set_settling(true);
     let dt = model.dt();
@@ -152,7 +162,7 @@ pub fn settle_at(
         spindle_position: center,
         spindle_velocity: [0.0, 0.0],
         spin: Spin::Speed(0.0),
-        friction: 1.0,
+        friction,
         road,
     };
     let check = ((1e-3 / dt).round() as usize).max(1);

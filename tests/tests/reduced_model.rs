@@ -463,7 +463,7 @@ fn load_deflection_follows_the_full_model() {
     use ringtire_host_sim::rigs::{reduced, static_rig};
     let tire = TireFile::load_or_default(None).unwrap();
     let fp = FullParams::from_tire(&tire, 128).unwrap();
-    let r0 = fp.unloaded_radius;
+    let (r0, mu) = (fp.unloaded_radius, fp.friction_static);
     let mut full = FullModel::new(fp, ModelOptions::default()).unwrap();
     // The rigs' 2 mm steps: with friction the footprint's shear depends on the path.
     let pts = static_rig::sweep(&mut full, 2e-3, 10_500.0).unwrap();
@@ -471,7 +471,7 @@ fn load_deflection_follows_the_full_model() {
     let mut model = reduced_host::build(&p, 10_000.0, N, M).unwrap();
     let mut checked = 0;
     for q in pts.iter().filter(|q| q.deflection <= 0.0301) {
-        let o = reduced::at_deflection(model.as_mut(), r0, q.deflection);
+        let o = reduced::at_deflection(model.as_mut(), r0, q.deflection, mu);
         if q.deflection < 0.0059 {
             continue;
         }

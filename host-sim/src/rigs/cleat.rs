@@ -19,8 +19,13 @@ use crate::units::{self, Dimension};
 use ringtire::rigid_ring::RigidRing;
 use serde_json::{Value, json};
 
-/// Run-in before the cleat reaches the wheel centre, s.
-const RUN_IN: f64 = 0.4;
+/// Run-in recorded before the cleat reaches the wheel centre, s.
+pub const RUN_IN: f64 = 0.4;
+/// Rolling before the cleat reaches the wheel centre, s, of which the last [`RUN_IN`] is
+/// recorded. The start from the settled standing tire rings (the 26 Hz fore-aft mode, lightly
+/// damped, by up to ±260 N in Fx at 20 km/h); over 1 s it has died away (below 0.1 N), and the
+/// cleat meets a steadily rolling tire.
+pub const LEAD: f64 = 1.0;
 /// Record kept after the cleat passes the centre, s.
 const AFTER: f64 = 0.5;
 /// Window of the spectra: from this long before the cleat is under the centre, s.
@@ -111,7 +116,7 @@ pub fn run_speed(
     let re = model.params.unloaded_radius - prep.deflection / 3.0;
     let omega = speed / re;
     let x0 = s.center[0];
-    let distance = speed * RUN_IN;
+    let distance = speed * LEAD;
     let (surface, spindle, cleat_pos) = match surface {
         Surface::Flat => (
             Surface::Flat,
@@ -150,7 +155,7 @@ pub fn run_speed(
     };
     let dt = model.dt();
     let every = ((SAMPLE / dt).round() as usize).max(1);
-    let total = RUN_IN + AFTER;
+    let total = LEAD + AFTER;
     let n = (total / (dt * every as f64)).round() as usize;
     let mut samples = Vec::with_capacity(n);
     let (mut sx, mut sz, mut sw, mut cnt) = (0.0, 0.0, 0.0, 0usize);
@@ -166,7 +171,7 @@ pub fn run_speed(
             )));
         }
         let crate::full::Output { fx, fz, my, .. } = o;
-        let t = s.t - RUN_IN;
+        let t = s.t - LEAD;
         let rel = match surface {
             Surface::Flat => cleat_pos - s.center[0],
             Surface::Drum {
@@ -180,7 +185,9 @@ pub fn run_speed(
             sw += s.omega;
             cnt += 1;
         }
-        samples.push([t, fx, fz, my, rel, s.omega]);
+        if t > -RUN_IN - 0.5 * SAMPLE {
+            samples.push([t, fx, fz, my, rel, s.omega]);
+        }
     }
     let c = cnt.max(1) as f64;
     Ok(CleatRun {

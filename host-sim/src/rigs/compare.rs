@@ -223,12 +223,7 @@ pub fn size_agreement(
 ) -> Result<SizeAgreement> {
     let tp = reduced_host::params_from_tire(tire)?;
     let model = reduced_host::build(&tp, 10_000.0, n, m)?;
-    let mut su = ReducedSetup {
-        r0: full.unloaded_radius,
-        max_deflection: full.max_deflection,
-        tire: tire.clone(),
-        model,
-    };
+    let mut su = ReducedSetup::new(tire.clone(), model)?;
     let shape = CleatShape::Semicircular { radius: 0.01 };
     let fs = full.at_preload;
     let rs = red::at_preload(&mut su, 4450.0)?;

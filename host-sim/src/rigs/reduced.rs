@@ -4,7 +4,7 @@
 //! Quasistatic states use the reduced model's settling coefficients (all modes at 50 % of
 //! critical damping), as the full model uses relaxation damping. Flat road only.
 
-use super::cleat::CleatRun;
+use super::cleat::{self, CleatRun};
 use super::envelop::Envelopment;
 use super::static_rig::{AtPreload, StaticPoint};
 use crate::cli::RigCommon;
@@ -24,6 +24,27 @@ pub struct ReducedSetup {
     pub r0: f64,
     /// Tread plus sidewall, m: the deflection limit.
     pub max_deflection: f64,
+    /// The road's friction coefficient in every step: the tire file's static coefficient
+    /// (`friction.static_coefficient`), as the full model uses it.
+    pub friction: f64,
+}
+
+impl ReducedSetup {
+    /// The rig's view of `tire` and a model built from it.
+    ///
+    /// # Errors
+    /// Missing or bad full-model data in the tire file (its radii and friction).
+    pub fn new(tire: TireFile, model: Box<dyn ReducedModel>) -> Result<Self> {
+        let full =
+            crate::full::FullParams::from_tire(&tire, crate::full::params::DEFAULT_SEGMENTS)?;
+        Ok(Self {
+            r0: full.unloaded_radius,
+            max_deflection: full.tread_thickness + full.sidewall_height(),
+            friction: full.friction_static,
+            tire,
+            model,
+        })
+    }
 }
 
 /// Builds the reduced model for a rig.
@@ -34,18 +55,13 @@ pub fn setup(rig: &RigCommon) -> Result<ReducedSetup> {
     let tire = TireFile::load_or_default(rig.tire.as_deref())?;
     let p = reduced_host::params_from_tire(&tire)?;
     let model = reduced_host::build(&p, rig.rate_hz, rig.modes, rig.elements)?;
-    let full = crate::full::FullParams::from_tire(&tire, crate::full::params::DEFAULT_SEGMENTS)?;
-    Ok(ReducedSetup {
-        r0: full.unloaded_radius,
-        max_deflection: full.tread_thickness + full.sidewall_height(),
-        tire,
-        model,
-    })
+    ReducedSetup::new(tire, model)
 }
 
-/// Settled vertical force at a deflection (m) on a flat road.
-pub fn at_deflection(model: &mut dyn ReducedModel, r0: f64, d: f64) -> Output<f64> {
-    reduced_host::settle_at(model, &FlatRoad, [0.0, r0 - d])
+/// Settled vertical force at a deflection (m) on a flat road of friction coefficient
+/// `friction`.
+pub fn at_deflection(model: &mut dyn ReducedModel, r0: f64, d: f64, friction: f64) -> Output<f64> {
+    reduced_host::settle_at(model, &FlatRoad, [0.0, r0 - d], friction)
 }
 
 /// Load-deflection sweep.
@@ -64,7 +80,7 @@ pub fn sweep(su: &mut ReducedSetup, step: f64, max_load: f64) -> Result<Vec<Stat
                 dmax * 1e3
             )));
         }
-        let o = at_deflection(su.model.as_mut(), su.r0, d);
+        let o = at_deflection(su.model.as_mut(), su.r0, d, su.friction);
         pts.push(StaticPoint {
             deflection: d,
             fz: o.fz,
@@ -84,11 +100,11 @@ pub fn sweep(su: &mut ReducedSetup, step: f64, max_load: f64) -> Result<Vec<Stat
 /// An impossible preload.
 pub fn preload(su: &mut ReducedSetup, preload: f64) -> Result<(f64, Output<f64>)> {
     su.model.reset();
-    let (r0, dmax) = (su.r0, su.max_deflection);
+    let (r0, dmax, mu) = (su.r0, su.max_deflection, su.friction);
     let model = su.model.as_mut();
     let mut out = Output::default();
     let (d, _) = super::settle::search_deflection(preload, dmax, |d| {
-        out = at_deflection(model, r0, d);
+        out = at_deflection(model, r0, d, mu);
         Ok(out.fz)
     })?;
     Ok((d, out))
@@ -101,9 +117,9 @@ pub fn preload(su: &mut ReducedSetup, preload: f64) -> Result<(f64, Output<f64>)
 pub fn at_preload(su: &mut ReducedSetup, load: f64) -> Result<AtPreload> {
     let (d, o) = preload(su, load)?;
     let h = super::static_rig::STIFFNESS_STEP;
-    let lo = at_deflection(su.model.as_mut(), su.r0, d - h);
-    let hi = at_deflection(su.model.as_mut(), su.r0, d + h);
-    let _ = at_deflection(su.model.as_mut(), su.r0, d);
+    let lo = at_deflection(su.model.as_mut(), su.r0, d - h, su.friction);
+    let hi = at_deflection(su.model.as_mut(), su.r0, d + h, su.friction);
+    let _ = at_deflection(su.model.as_mut(), su.r0, d, su.friction);
     Ok(AtPreload {
         load: o.fz,
         deflection: d,
@@ -163,7 +179,7 @@ pub fn envelop_one(
             } else {
                 Spin::Torque(0.0)
             },
-            friction: 1.0,
+            friction: su.friction,
             road: &road as &dyn RoadProfile<f64>,
         };
         let out = model.step(&input);
@@ -193,7 +209,13 @@ pub fn envelop_one(
 }
 
 /// One dynamic cleat run at `speed` (m/s) from the settled preload; same record as the full
-/// model's ([`CleatRun`]): 0.4 s run-in, 0.5 s after the cleat passes the wheel centre.
+/// model's ([`CleatRun`]): the last [`cleat::RUN_IN`] of a [`cleat::LEAD`] run-in, and 0.5 s
+/// after the cleat passes the wheel centre.
+///
+/// The tire starts rolling ([`ReducedModel::start_rolling`]) from the settled standing state,
+/// on the settling coefficients for the first 0.1 s (the start-up transient, damped), then on
+/// the dynamic ones, whose ring-down from that switch has died away (below 1 N) when the cleat
+/// arrives.
 ///
 /// # Errors
 /// An impossible preload or a bad cleat.
@@ -203,47 +225,41 @@ pub fn cleat_run(
     shape: &CleatShape,
     speed: f64,
 ) -> Result<CleatRun> {
-    const RUN_IN: f64 = 0.4;
     const AFTER: f64 = 0.5;
+    const SETTLE: f64 = 0.1;
     let (d, _) = preload(su, preload_n)?;
-    let cleat_pos = speed * RUN_IN;
+    let cleat_pos = speed * cleat::LEAD;
     let cleat = Cleat::new(shape, cleat_pos)?;
     let road = cleat_road(&cleat)?;
     let model = su.model.as_mut();
     let dt = model.dt();
-    let steps = ((RUN_IN + AFTER) / dt).round() as usize;
+    let steps = ((cleat::LEAD + AFTER) / dt).round() as usize;
     let every = ((1e-4 / dt).round() as usize).max(1);
     let z = su.r0 - d;
-    // Start at the belt's rolling speed; the first half of the run-in uses the settling
-    // coefficients, so that the start-up transient is gone before the cleat.
     let re = su.tire.belt.radius;
-    let settle_steps = ((0.5 * RUN_IN) / dt).round() as usize;
+    let settle_steps = (SETTLE / dt).round() as usize;
     let mut samples = Vec::with_capacity(steps / every + 1);
     let (mut sx, mut sz, mut sw, mut cnt) = (0.0, 0.0, 0.0, 0usize);
+    model.start_rolling(speed / re);
     for i in 0..steps {
         model.set_settling(i < settle_steps);
         let t = i as f64 * dt;
         let xs = speed * t;
-        let spin = if i == 0 {
-            Spin::Speed(speed / re)
-        } else {
-            Spin::Torque(0.0)
-        };
         let out = model.step(&Input {
             spindle_position: [xs, z],
             spindle_velocity: [speed, 0.0],
-            spin,
-            friction: 1.0,
+            spin: Spin::Torque(0.0),
+            friction: su.friction,
             road: &road as &dyn RoadProfile<f64>,
         });
-        let tr = t + dt - RUN_IN;
+        let tr = t + dt - cleat::LEAD;
         if (-0.2..-0.1).contains(&tr) {
             sx += out.fx;
             sz += out.fz;
             sw += out.spin;
             cnt += 1;
         }
-        if (i + 1) % every == 0 {
+        if (i + 1) % every == 0 && tr > -cleat::RUN_IN - 0.5 * dt {
             samples.push([tr, out.fx, out.fz, out.my, cleat_pos - xs, out.spin]);
         }
     }

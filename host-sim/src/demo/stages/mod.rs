@@ -77,13 +77,7 @@ fn full_model(tire: &TireFile, damping: bool) -> Result<FullModel> {
 fn reduced_setup(tire: &TireFile) -> Result<ReducedSetup> {
     let p = reduced_host::params_from_tire(tire)?;
     let model = reduced_host::build(&p, 10_000.0, DEFAULT_SIZE.0, DEFAULT_SIZE.1)?;
-    let full = FullParams::from_tire(tire, crate::full::params::DEFAULT_SEGMENTS)?;
-    Ok(ReducedSetup {
-        r0: full.unloaded_radius,
-        max_deflection: full.tread_thickness + full.sidewall_height(),
-        tire: tire.clone(),
-        model,
-    })
+    ReducedSetup::new(tire.clone(), model)
 }
 
 fn reduced_label() -> String {
