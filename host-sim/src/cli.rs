@@ -138,6 +138,10 @@ pub struct CompareArgs {
         default_values_t = crate::rigs::compare::SPEEDS_KMH
     )]
     pub speeds: Vec<f64>,
+    /// Belt segments of the full-model reference (its cleat-force excursions converge from
+    /// about 256; its rigs default to 128).
+    #[arg(long, value_name = "N", default_value_t = crate::rigs::compare::REFERENCE_SEGMENTS)]
+    pub segments: usize,
     /// Print one JSON document on stdout.
     #[arg(long)]
     pub json: bool,

@@ -17,8 +17,6 @@ pub mod summary;
 use crate::cli::DemoArgs;
 use crate::error::{Error, Result};
 use crate::rigs::cleat::CleatRun;
-use crate::rigs::envelop::Envelopment;
-use crate::rigs::static_rig::AtPreload;
 use crate::tire_file::TireFile;
 use checks::Check;
 use config::Config;
@@ -56,14 +54,8 @@ pub struct StageRecord {
 /// The full model's results that later stages reuse.
 #[derive(Default)]
 pub struct Shared {
-    /// Static result at 4450 N.
-    pub full_static: Option<AtPreload>,
-    /// Envelopment curves, one per preload.
-    pub full_envelop: Option<Vec<Envelopment>>,
-    /// Cleat runs, one per speed.
+    /// Cleat runs, one per speed (the compare stage judges the speeds it has).
     pub full_cleat: Option<Vec<CleatRun>>,
-    /// Unloaded radius and tread plus sidewall height, m.
-    pub geometry: Option<(f64, f64)>,
 }
 
 /// Everything the stages write into.

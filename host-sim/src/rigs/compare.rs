@@ -5,6 +5,12 @@
 //! each cleat speed the NRMSE of Fz and Fx over the passage (RMS difference over the full
 //! model's peak-to-peak), the largest distance from each dominant full-model peak (15-150 Hz) to
 //! the nearest reduced-model peak, and the relative difference of the largest force excursions.
+//!
+//! The full model runs these rigs at [`REFERENCE_SEGMENTS`] belt segments, not at its default
+//! 128: at 128 its cleat-force excursions are not converged. Frictionless at 5 km/h its Fx
+//! extremes are ±410 N at 128 segments against ±370 N at 256 and ±375 N at 512, and at 60 km/h
+//! its largest Fx excursion moves by 13 % with where the cleat meets its 19 mm segments; at 256
+//! segments that spread is about 1 %, and 512 segments move the excursions by under 1.5 %.
 
 use super::cleat::{self, CleatRun};
 use super::envelop;
@@ -19,6 +25,8 @@ use crate::signal;
 use crate::tire_file::TireFile;
 use serde_json::{Value, json};
 
+/// Belt segments of the full-model reference (`ringtire compare --segments`' default).
+pub const REFERENCE_SEGMENTS: usize = 256;
 /// The five preloads of the paper's envelopment tests (Figs. 10, 11), N.
 pub const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
 /// The cleat speeds of the agreement metrics, km/h (`ringtire compare`'s default).
@@ -48,13 +56,39 @@ fn window(r: &CleatRun) -> Vec<[f64; 6]> {
         .collect()
 }
 
-/// Compares two cleat runs on the same time grid.
+/// Column `k` of the record `w` (rows by increasing time) at time `t`, linearly interpolated;
+/// `None` outside it.
+fn at_time(w: &[[f64; 6]], t: f64, k: usize) -> Option<f64> {
+    let i = w.partition_point(|s| s[0] < t);
+    let hi = w.get(i)?;
+    if i == 0 {
+        return ((hi[0] - t).abs() < 1e-9).then_some(hi[k]);
+    }
+    let lo = w.get(i - 1)?;
+    let span = hi[0] - lo[0];
+    if span <= 0.0 {
+        return Some(hi[k]);
+    }
+    let f = (t - lo[0]) / span;
+    Some(lo[k] + f * (hi[k] - lo[k]))
+}
+
+/// Compares two cleat runs over the passage window, the full model's record interpolated to
+/// the reduced model's sample times.
 #[must_use]
 pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
     let (a, b) = (window(full), window(reduced));
-    let n = a.len().min(b.len());
-    let col = |w: &[[f64; 6]], k: usize| w.iter().take(n).map(|s| s[k]).collect::<Vec<_>>();
-    let nr = |k: usize| signal::nrmse(&col(&a, k), &col(&b, k)).unwrap_or(f64::INFINITY);
+    // The full model's record on the reduced model's sample times (the two step sizes need not
+    // give the same grid), linearly interpolated.
+    let on_b = |k: usize| {
+        b.iter()
+            .filter_map(|s| at_time(&a, s[0], k).map(|v| (v, s[k])))
+            .unzip::<f64, f64, Vec<f64>, Vec<f64>>()
+    };
+    let nr = |k: usize| {
+        let (r, t) = on_b(k);
+        signal::nrmse(&r, &t).unwrap_or(f64::INFINITY)
+    };
     let (fa, fb) = (full.analyse(), reduced.analyse());
     let mut peak_hz: f64 = 0.0;
     for (pa, pb) in [(&fa.fz_peaks, &fb.fz_peaks), (&fa.fx_peaks, &fb.fx_peaks)] {
@@ -161,10 +195,69 @@ pub struct FullReference<'a> {
     pub envelop: &'a [envelop::Envelopment],
     /// Cleat runs (10 mm semicircle, 4450 N), one per speed.
     pub cleat: &'a [CleatRun],
-    /// Unloaded radius, m.
-    pub unloaded_radius: f64,
-    /// Tread plus sidewall, m.
-    pub max_deflection: f64,
+}
+
+/// The full model's runs of the three rigs, owned: [`full_runs`].
+pub struct FullRuns {
+    /// Belt segments.
+    pub segments: usize,
+    /// Time step, s.
+    pub dt: f64,
+    /// Static result at 4450 N.
+    pub at_preload: static_rig::AtPreload,
+    /// Envelopment curves, one per preload of [`PRELOADS`].
+    pub envelop: Vec<envelop::Envelopment>,
+    /// Cleat runs, one per speed.
+    pub cleat: Vec<CleatRun>,
+}
+
+impl FullRuns {
+    /// The runs as a [`FullReference`].
+    #[must_use]
+    pub fn reference(&self) -> FullReference<'_> {
+        FullReference {
+            at_preload: &self.at_preload,
+            envelop: &self.envelop,
+            cleat: &self.cleat,
+        }
+    }
+}
+
+/// Runs the full model of `tire` at `segments` belt segments on the compare's rigs: static at
+/// 4450 N, envelopment of the 14 mm square cleat at [`PRELOADS`], and the 10 mm semicircular
+/// cleat at 4450 N at each speed (km/h). `step` is called after each of the three.
+///
+/// # Errors
+/// Setup errors of the full model, an impossible preload, divergence.
+pub fn full_runs(
+    tire: &TireFile,
+    segments: usize,
+    speeds_kmh: &[f64],
+    mut step: impl FnMut(),
+) -> Result<FullRuns> {
+    let fp = FullParams::from_tire(tire, segments)?;
+    let mut full = FullModel::new(fp, ModelOptions::default())?;
+    let at_preload = static_rig::at_preload(&mut full, 4450.0)?;
+    step();
+    let envelop = PRELOADS
+        .iter()
+        .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
+        .collect::<Result<_>>()?;
+    step();
+    let shape = CleatShape::Semicircular { radius: 0.01 };
+    let prep = cleat::prepare(&mut full, Surface::Flat, 4450.0)?;
+    let cleat = speeds_kmh
+        .iter()
+        .map(|&v| cleat::run_speed(&mut full, &prep, Surface::Flat, &shape, v / 3.6))
+        .collect::<Result<_>>()?;
+    step();
+    Ok(FullRuns {
+        segments,
+        dt: full.dt(),
+        at_preload,
+        envelop,
+        cleat,
+    })
 }
 
 /// One reduced-model size against the full model.
@@ -258,38 +351,18 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let out = Out { json: args.json };
     let sizes = parse_sizes(&args.sizes)?;
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
-    let fp = FullParams::from_tire(&tire, crate::full::params::DEFAULT_SEGMENTS)?;
-    let mut full = FullModel::new(fp, ModelOptions::default())?;
+    let pb = super::progress(3, "full model");
+    let runs = full_runs(&tire, args.segments, &args.speeds, || pb.inc(1))?;
+    pb.finish_and_clear();
     out.human(&format!(
         "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at 10 kHz",
         tire.name,
         tire.file,
-        full.params.segments,
-        full.dt() * 1e6
+        runs.segments,
+        runs.dt * 1e6
     ));
-    let pb = super::progress(3, "full model");
-    let fs = static_rig::at_preload(&mut full, 4450.0)?;
-    pb.inc(1);
-    let fenv: Vec<_> = PRELOADS
-        .iter()
-        .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
-        .collect::<Result<_>>()?;
-    pb.inc(1);
-    let shape = CleatShape::Semicircular { radius: 0.01 };
-    let prep = cleat::prepare(&mut full, Surface::Flat, 4450.0)?;
-    let fcl: Vec<_> = args
-        .speeds
-        .iter()
-        .map(|&v| cleat::run_speed(&mut full, &prep, Surface::Flat, &shape, v / 3.6))
-        .collect::<Result<_>>()?;
-    pb.finish_and_clear();
-    let reference = FullReference {
-        at_preload: &fs,
-        envelop: &fenv,
-        cleat: &fcl,
-        unloaded_radius: full.params.unloaded_radius,
-        max_deflection: full.params.tread_thickness + full.params.sidewall_height(),
-    };
+    let reference = runs.reference();
+    let fs = &runs.at_preload;
 
     let mut t = Table::new(&[
         "N:M",
@@ -336,6 +409,71 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     }
     out.human(&t.render());
     out.human("thresholds: stiffness 3 %, contact length 5 %, envelopment 0.05, NRMSE 10 %, peaks 3 Hz, peak forces 10 %");
-    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "sizes": js}));
+    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "sizes": js}));
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    /// A run of `f(t)` in both force columns, sampled every `dt` s from −0.4 s to 0.5 s.
+    fn run(dt: f64, f: impl Fn(f64) -> f64) -> CleatRun {
+        let n = (0.9 / dt).round() as usize;
+        let samples = (0..=n)
+            .map(|i| {
+                let t = -0.4 + i as f64 * dt;
+                [t, f(t), 4450.0 + f(t), 0.0, 0.0, 20.0]
+            })
+            .collect();
+        CleatRun {
+            speed: 30.0 / 3.6,
+            samples,
+            steady: [0.0, 4450.0],
+            rolling_radius: 0.371,
+        }
+    }
+
+    #[test]
+    fn nrmse_compares_records_at_the_same_times_whatever_their_step() {
+        // A 69 Hz ringing after t = 0, sampled every 98 us (the full model's record at
+        // 256 segments, dt = 7 us) and every 100 us (the reduced model's). Sample by sample,
+        // the two drift apart by 2 us a sample: by 2 ms (a seventh of a period) when the
+        // cleat passes the centre, 1000 samples into the window. By time they are the same
+        // signal.
+        let ring = |t: f64| {
+            if t < 0.0 {
+                0.0
+            } else {
+                500.0 * (-8.0 * t).exp() * (std::f64::consts::TAU * 69.0 * t).sin()
+            }
+        };
+        let a = cleat_agreement(&run(98e-6, ring), &run(1e-4, ring));
+        assert!(a.nrmse_fz < 2e-3, "{}", a.nrmse_fz);
+        assert!(a.nrmse_fx < 2e-3, "{}", a.nrmse_fx);
+        assert!(a.peak_force < 1e-2, "{}", a.peak_force);
+        // And a real difference is still seen: 10 % more ringing.
+        let b = cleat_agreement(&run(98e-6, ring), &run(1e-4, |t| 1.1 * ring(t)));
+        assert!(
+            b.peak_force > 0.09 && b.peak_force < 0.11,
+            "{}",
+            b.peak_force
+        );
+        assert!(b.nrmse_fz > 5e-3, "{}", b.nrmse_fz);
+    }
+
+    #[test]
+    fn at_time_interpolates_and_refuses_outside_the_record() {
+        let w = [
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [1.0, 2.0, 4.0, 0.0, 0.0, 0.0],
+        ];
+        assert_eq!(at_time(&w, 0.25, 1), Some(0.5));
+        assert_eq!(at_time(&w, 0.5, 2), Some(2.0));
+        assert_eq!(at_time(&w, 0.0, 2), Some(0.0));
+        assert_eq!(at_time(&w, 1.0, 2), Some(4.0));
+        assert_eq!(at_time(&w, 1.5, 2), None);
+        assert_eq!(at_time(&w, -0.5, 2), None);
+    }
 }

@@ -11,37 +11,28 @@ use super::*;
 pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
     let tire = ctx.tire()?.clone();
     let cfg = ctx.config.clone();
-    let sh = &ctx.shared;
-    let (Some(fs), Some(fenv), Some(fcl), Some(geom)) = (
-        sh.full_static.as_ref(),
-        sh.full_envelop.as_ref(),
-        sh.full_cleat.as_ref(),
-        sh.geometry,
-    ) else {
+    let Some(fcl) = ctx.shared.full_cleat.as_ref() else {
         return Err(Error::Model(
-            "compare needs the full model's static, envelopment and cleat results; a stage before it failed".into(),
+            "compare needs the full model's cleat runs; the cleat stage failed".into(),
         ));
     };
-    pb.set_length(cfg.sizes.len() as u64);
     // The agreement is judged at the speeds `ringtire compare` uses (the reduced-model issue's
     // 20, 30, 40, 45 and 60 km/h), those of them this run has; the cleat stage's other speeds
-    // are for the waterfall.
-    let judged: Vec<_> = fcl
+    // are for the waterfall. The full model runs them again, with the static and envelopment
+    // rigs, at the reference's finer belt (`compare::REFERENCE_SEGMENTS`), as `ringtire
+    // compare` does.
+    let judged: Vec<f64> = compare::SPEEDS_KMH
         .iter()
-        .filter(|r| {
-            compare::SPEEDS_KMH
-                .iter()
-                .any(|v| (r.speed * 3.6 - v).abs() < 1e-6)
-        })
-        .cloned()
+        .copied()
+        .filter(|v| fcl.iter().any(|r| (r.speed * 3.6 - v).abs() < 1e-6))
         .collect();
-    let reference = FullReference {
-        at_preload: fs,
-        envelop: fenv,
-        cleat: &judged,
-        unloaded_radius: geom.0,
-        max_deflection: geom.1,
-    };
+    pb.set_length(cfg.sizes.len() as u64 + 3);
+    pb.set_message(format!(
+        "compare: full model at {} segments",
+        compare::REFERENCE_SEGMENTS
+    ));
+    let runs = compare::full_runs(&tire, compare::REFERENCE_SEGMENTS, &judged, || pb.inc(1))?;
+    let reference = runs.reference();
     let mut all = Vec::new();
     for &(n, m) in &cfg.sizes {
         pb.set_message(format!("compare {n}:{m}"));
@@ -54,7 +45,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         let (n, m) = a.size;
         let def = a.size == DEFAULT_SIZE;
         let fig = |f: &'static str| if def { f } else { "compare-table" };
-        let model = "reduced vs full";
+        let model = &format!("reduced vs full ({} segments)", compare::REFERENCE_SEGMENTS);
         let mut add = |key: &str, figure: &str, what: &str, unit: &str, value: f64, limit: f64| {
             checks.add(
                 Row {

@@ -192,7 +192,6 @@ pub fn envelopment(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         "envelopment".into(),
         json!({"full": m(&fenv), "reduced": m(&renv)}),
     );
-    ctx.shared.full_envelop = Some(fenv);
     ctx.checks.extend(checks.rows);
     Ok(())
 }

@@ -28,7 +28,7 @@ use crate::full::{CleatShape, FullModel, FullParams, ModelOptions, Surface};
 use crate::modal_file::ModalData;
 use crate::plot::{self, BarChart, Chart, Series, Style};
 use crate::rigs::cleat::{self, CleatRun};
-use crate::rigs::compare::{self, FullReference, THRESHOLDS};
+use crate::rigs::compare::{self, THRESHOLDS};
 use crate::rigs::envelop::{self, Envelopment};
 use crate::rigs::modal::{self, ModalResult};
 use crate::rigs::reduced::{self as red, ReducedSetup};

@@ -12,10 +12,6 @@ pub fn static_load(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
     let cfg = ctx.config.clone();
     pb.set_length(4);
     let mut full = full_model(&tire, true)?;
-    ctx.shared.geometry = Some((
-        full.params.unloaded_radius,
-        full.params.tread_thickness + full.params.sidewall_height(),
-    ));
     let fsweep = static_rig::sweep(&mut full, cfg.static_step, cfg.static_max_load)?;
     pb.inc(1);
     let fs = static_rig::at_preload(&mut full, PRELOAD)?;
@@ -24,7 +20,6 @@ pub fn static_load(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
     let rsweep = red::sweep(&mut su, cfg.static_step, cfg.static_max_load)?;
     let rs = red::at_preload(&mut su, PRELOAD)?;
     pb.inc(1);
-    ctx.shared.full_static = Some(fs);
     let fig = "fig-static.svg";
     let title = format!("Static load against deflection, flat road, {}", tire.name);
     let curve = |p: &[static_rig::StaticPoint]| {
