@@ -225,7 +225,8 @@ impl FullRuns {
 
 /// Runs the full model of `tire` at `segments` belt segments on the compare's rigs: static at
 /// 4450 N, envelopment of the 14 mm square cleat at [`PRELOADS`], and the 10 mm semicircular
-/// cleat at 4450 N at each speed (km/h). `step` is called after each of the three.
+/// cleat at 4450 N at each speed (km/h). The cleat runs go on a second thread beside the other
+/// two. `step` is called after each of the three parts.
 ///
 /// # Errors
 /// Setup errors of the full model, an impossible preload, divergence.
@@ -236,27 +237,42 @@ pub fn full_runs(
     mut step: impl FnMut(),
 ) -> Result<FullRuns> {
     let fp = FullParams::from_tire(tire, segments)?;
-    let mut full = FullModel::new(fp, ModelOptions::default())?;
-    let at_preload = static_rig::at_preload(&mut full, 4450.0)?;
-    step();
-    let envelop = PRELOADS
-        .iter()
-        .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
-        .collect::<Result<_>>()?;
-    step();
-    let shape = CleatShape::Semicircular { radius: 0.01 };
-    let prep = cleat::prepare(&mut full, Surface::Flat, 4450.0)?;
-    let cleat = speeds_kmh
-        .iter()
-        .map(|&v| cleat::run_speed(&mut full, &prep, Surface::Flat, &shape, v / 3.6))
-        .collect::<Result<_>>()?;
-    step();
+    let mut full = FullModel::new(fp.clone(), ModelOptions::default())?;
+    let mut for_cleat = FullModel::new(fp, ModelOptions::default())?;
+    let dt = full.dt();
+    let cleat_runs = |m: &mut FullModel| -> Result<Vec<CleatRun>> {
+        let shape = CleatShape::Semicircular { radius: 0.01 };
+        let prep = cleat::prepare(m, Surface::Flat, 4450.0)?;
+        speeds_kmh
+            .iter()
+            .map(|&v| cleat::run_speed(m, &prep, Surface::Flat, &shape, v / 3.6))
+            .collect()
+    };
+    let (at_preload, envelop, cleat) = std::thread::scope(|sc| {
+        let cl = sc.spawn(|| cleat_runs(&mut for_cleat));
+        let at_preload = static_rig::at_preload(&mut full, 4450.0);
+        step();
+        let envelop = at_preload.as_ref().ok().map(|_| {
+            PRELOADS
+                .iter()
+                .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
+                .collect::<Result<Vec<_>>>()
+        });
+        step();
+        let cleat = cl
+            .join()
+            .unwrap_or_else(|_| Err(Error::Model("the full model's cleat runs panicked".into())));
+        step();
+        (at_preload, envelop, cleat)
+    });
+    let at_preload = at_preload?;
+    let envelop = envelop.unwrap_or_else(|| Ok(Vec::new()))?;
     Ok(FullRuns {
         segments,
-        dt: full.dt(),
+        dt,
         at_preload,
         envelop,
-        cleat,
+        cleat: cleat?,
     })
 }
 
