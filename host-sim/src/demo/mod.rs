@@ -51,6 +51,8 @@ pub struct StageRecord {
     pub seconds: f64,
 }
 
+const _: () = assert!(crate::rigs::compare::REFERENCE_SEGMENTS == 256);
+
 /// The full model's results that later stages reuse.
 #[derive(Default)]
 pub struct Shared {
@@ -167,7 +169,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         ),
         (
             "compare",
-            "Reduced against full model (ringtire compare) at each size",
+            // (The text names compare::REFERENCE_SEGMENTS; the assertion below keeps them equal.)
+            "Reduced model at each size against the full model at 256 segments (ringtire compare)",
             stages::compare,
         ),
         (

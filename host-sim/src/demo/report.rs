@@ -194,7 +194,8 @@ pub fn html(
         );
     }
     h.push_str("</table>\n");
-    h.push_str("<h2 id=\"compare-table\">Reduced against full model, every size</h2>\n<table><tr><th>N:M</th><th>stiffness</th><th>contact length</th><th>envelop max |d ratio|</th><th>cleat NRMSE Fz max</th><th>NRMSE Fx max</th><th>peak Hz max</th><th>peak force max</th><th>all within</th></tr>\n");
+    h.push_str(&format!("<h2 id=\"compare-table\">Reduced model, every size, against the full model at {} segments</h2>\n", crate::rigs::compare::REFERENCE_SEGMENTS));
+    h.push_str("<table><tr><th>N:M</th><th>stiffness</th><th>contact length</th><th>envelop max |d ratio|</th><th>cleat NRMSE Fz max</th><th>NRMSE Fx max</th><th>peak Hz max</th><th>peak force max</th><th>all within</th></tr>\n");
     for a in &ctx.compare_sizes {
         let _ = writeln!(
             h,
