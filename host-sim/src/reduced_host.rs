@@ -50,11 +50,12 @@ pub trait ReducedModel {
     fn set_settling(&mut self, on: bool);
     /// Back to rest.
     fn reset(&mut self);
-    /// Sets the wheel spinning at `spin` (rad/s) with the belt turning with it, as a tire
-    /// that was already rolling: the belt's shape and the modes stay as they are, and the next
-    /// step sees no spin acceleration (which a first step with `Spin::Speed` would put on the
-    /// belt's torsion, as a jolt).
-    fn start_rolling(&mut self, spin: f64);
+    /// Sets the wheel spinning at `spin` (rad/s) with the belt turning with it, and the
+    /// spindle moving at `velocity` (m/s, x and z), as a tire that was already rolling: the
+    /// belt's shape and the modes stay as they are, and the next step sees neither a spin
+    /// acceleration (which a first step with `Spin::Speed` would put on the belt's torsion)
+    /// nor a spindle acceleration (which the belt's translation would feel), as a jolt.
+    fn start_rolling(&mut self, spin: f64, velocity: [f64; 2]);
     /// Time step, s.
     fn dt(&self) -> f64;
     /// `(N, M)`.
@@ -90,9 +91,10 @@ impl<const N: usize, const M: usize> ReducedModel for Sized_<N, M> {
     fn reset(&mut self) {
         self.state = State::rest();
     }
-    fn start_rolling(&mut self, spin: f64) {
+    fn start_rolling(&mut self, spin: f64, velocity: [f64; 2]) {
         self.state.spin = spin;
         self.state.theta_rate = 0.0;
+        self.state.prev_velocity = velocity;
     }
     fn dt(&self) -> f64 {
         self.dynamic.dt()

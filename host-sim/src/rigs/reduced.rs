@@ -212,7 +212,8 @@ pub fn envelop_one(
 /// model's ([`CleatRun`]): the last [`cleat::RUN_IN`] of a [`cleat::LEAD`] run-in, and 0.5 s
 /// after the cleat passes the wheel centre.
 ///
-/// The tire starts rolling ([`ReducedModel::start_rolling`]) from the settled standing state,
+/// The tire starts rolling ([`ReducedModel::start_rolling`]: rim, belt and spindle at the
+/// rolling speed) from the settled standing state,
 /// on the settling coefficients for the first 0.1 s (the start-up transient, damped), then on
 /// the dynamic ones, whose ring-down from that switch has died away (below 1 N) when the cleat
 /// arrives.
@@ -240,7 +241,7 @@ pub fn cleat_run(
     let settle_steps = (SETTLE / dt).round() as usize;
     let mut samples = Vec::with_capacity(steps / every + 1);
     let (mut sx, mut sz, mut sw, mut cnt) = (0.0, 0.0, 0.0, 0usize);
-    model.start_rolling(speed / re);
+    model.start_rolling(speed / re, [speed, 0.0]);
     for i in 0..steps {
         model.set_settling(i < settle_steps);
         let t = i as f64 * dt;
