@@ -248,25 +248,26 @@ pub fn full_runs(
             .map(|&v| cleat::run_speed(m, &prep, Surface::Flat, &shape, v / 3.6))
             .collect()
     };
-    let (at_preload, envelop, cleat) = std::thread::scope(|sc| {
+    let mut static_and_envelop = |step: &mut dyn FnMut()| -> Result<_> {
+        let at_preload = static_rig::at_preload(&mut full, 4450.0)?;
+        step();
+        let envelop = PRELOADS
+            .iter()
+            .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
+            .collect::<Result<Vec<_>>>()?;
+        step();
+        Ok((at_preload, envelop))
+    };
+    let (static_and_envelop, cleat) = std::thread::scope(|sc| {
         let cl = sc.spawn(|| cleat_runs(&mut for_cleat));
-        let at_preload = static_rig::at_preload(&mut full, 4450.0);
-        step();
-        let envelop = at_preload.as_ref().ok().map(|_| {
-            PRELOADS
-                .iter()
-                .map(|&p| envelop::run_one(&mut full, p, 0.014, 0.5))
-                .collect::<Result<Vec<_>>>()
-        });
-        step();
+        let se = static_and_envelop(&mut step);
         let cleat = cl
             .join()
             .unwrap_or_else(|_| Err(Error::Model("the full model's cleat runs panicked".into())));
         step();
-        (at_preload, envelop, cleat)
+        (se, cleat)
     });
-    let at_preload = at_preload?;
-    let envelop = envelop.unwrap_or_else(|| Ok(Vec::new()))?;
+    let (at_preload, envelop) = static_and_envelop?;
     Ok(FullRuns {
         segments,
         dt,
