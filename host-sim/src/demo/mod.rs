@@ -51,8 +51,6 @@ pub struct StageRecord {
     pub seconds: f64,
 }
 
-const _: () = assert!(crate::rigs::compare::REFERENCE_SEGMENTS == 256);
-
 /// The full model's results that later stages reuse.
 #[derive(Default)]
 pub struct Shared {
@@ -169,8 +167,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         ),
         (
             "compare",
-            // (The text names compare::REFERENCE_SEGMENTS; the assertion below keeps them equal.)
-            "Reduced model at each size against the full model at 256 segments (ringtire compare)",
+            "Reduced model at each size against the full model's finer reference (ringtire compare)",
             stages::compare,
         ),
         (

@@ -22,12 +22,13 @@ use serde_json::{Value, json};
 /// Run-in recorded before the cleat reaches the wheel centre, s.
 pub const RUN_IN: f64 = 0.4;
 /// Rolling before the cleat reaches the wheel centre, s, of which the last [`RUN_IN`] is
-/// recorded. The start from the settled standing tire rings (the 26 Hz fore-aft mode, lightly
-/// damped, by up to ±260 N in Fx at 20 km/h); over 1 s it has died away (below 0.1 N), and the
-/// cleat meets a steadily rolling tire.
+/// recorded. The start from the settled standing tire rings (the lightly damped 26 Hz fore-aft
+/// mode: Fx varies by 260 N, as a standard deviation, over the first 0.1 s at 20 km/h, and still
+/// by 23 N 0.2 s before the cleat with a 0.4 s run-in); after 1 s it has died away (below
+/// 0.1 N), and the cleat meets a steadily rolling tire.
 pub const LEAD: f64 = 1.0;
 /// Record kept after the cleat passes the centre, s.
-const AFTER: f64 = 0.5;
+pub const AFTER: f64 = 0.5;
 /// Window of the spectra: from this long before the cleat is under the centre, s.
 const BEFORE: f64 = 0.1;
 /// Output sample interval, s.

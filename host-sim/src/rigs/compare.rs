@@ -27,6 +27,8 @@ use serde_json::{Value, json};
 
 /// Belt segments of the full-model reference (`ringtire compare --segments`' default).
 pub const REFERENCE_SEGMENTS: usize = 256;
+/// The cleat of the dynamic runs: a 10 mm semicircle.
+const CLEAT: CleatShape = CleatShape::Semicircular { radius: 0.01 };
 /// The five preloads of the paper's envelopment tests (Figs. 10, 11), N.
 pub const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
 /// The cleat speeds of the agreement metrics, km/h (`ringtire compare`'s default).
@@ -78,8 +80,6 @@ fn at_time(w: &[[f64; 6]], t: f64, k: usize) -> Option<f64> {
 #[must_use]
 pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
     let (a, b) = (window(full), window(reduced));
-    // The full model's record on the reduced model's sample times (the two step sizes need not
-    // give the same grid), linearly interpolated.
     let on_b = |k: usize| {
         b.iter()
             .filter_map(|s| at_time(&a, s[0], k).map(|v| (v, s[k])))
@@ -241,11 +241,10 @@ pub fn full_runs(
     let mut for_cleat = FullModel::new(fp, ModelOptions::default())?;
     let dt = full.dt();
     let cleat_runs = |m: &mut FullModel| -> Result<Vec<CleatRun>> {
-        let shape = CleatShape::Semicircular { radius: 0.01 };
         let prep = cleat::prepare(m, Surface::Flat, 4450.0)?;
         speeds_kmh
             .iter()
-            .map(|&v| cleat::run_speed(m, &prep, Surface::Flat, &shape, v / 3.6))
+            .map(|&v| cleat::run_speed(m, &prep, Surface::Flat, &CLEAT, v / 3.6))
             .collect()
     };
     let mut static_and_envelop = |step: &mut dyn FnMut()| -> Result<_> {
@@ -334,7 +333,6 @@ pub fn size_agreement(
     let tp = reduced_host::params_from_tire(tire)?;
     let model = reduced_host::build(&tp, 10_000.0, n, m)?;
     let mut su = ReducedSetup::new(tire.clone(), model)?;
-    let shape = CleatShape::Semicircular { radius: 0.01 };
     let fs = full.at_preload;
     let rs = red::at_preload(&mut su, 4450.0)?;
     let envelop = full
@@ -348,7 +346,7 @@ pub fn size_agreement(
     let cleat = full
         .cleat
         .iter()
-        .map(|f| red::cleat_run(&mut su, 4450.0, &shape, f.speed).map(|r| cleat_agreement(f, &r)))
+        .map(|f| red::cleat_run(&mut su, 4450.0, &CLEAT, f.speed).map(|r| cleat_agreement(f, &r)))
         .collect::<Result<_>>()?;
     Ok(SizeAgreement {
         size: (n, m),

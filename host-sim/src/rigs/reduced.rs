@@ -226,7 +226,6 @@ pub fn cleat_run(
     shape: &CleatShape,
     speed: f64,
 ) -> Result<CleatRun> {
-    const AFTER: f64 = 0.5;
     const SETTLE: f64 = 0.1;
     let (d, _) = preload(su, preload_n)?;
     let cleat_pos = speed * cleat::LEAD;
@@ -234,7 +233,7 @@ pub fn cleat_run(
     let road = cleat_road(&cleat)?;
     let model = su.model.as_mut();
     let dt = model.dt();
-    let steps = ((cleat::LEAD + AFTER) / dt).round() as usize;
+    let steps = ((cleat::LEAD + cleat::AFTER) / dt).round() as usize;
     let every = ((1e-4 / dt).round() as usize).max(1);
     let z = su.r0 - d;
     let re = su.tire.belt.radius;
