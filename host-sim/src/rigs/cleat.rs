@@ -58,9 +58,10 @@ pub struct CleatAnalysis {
     pub fz_spectrum: signal::Spectrum,
     /// Fx spectrum.
     pub fx_spectrum: signal::Spectrum,
-    /// Fz peaks in 15-150 Hz, largest first.
+    /// The dominant Fz peaks in 15-150 Hz ([`resonances`] of at least [`DOMINANT_RELATIVE`]
+    /// of the largest), largest first.
     pub fz_peaks: Vec<Peak>,
-    /// Fx peaks in 15-150 Hz, largest first.
+    /// The dominant Fx peaks in 15-150 Hz, as `fz_peaks`.
     pub fx_peaks: Vec<Peak>,
     /// Peak-to-peak and extremes over the passage: [fz_max, fz_min, fx_max, fx_min], N.
     pub extremes: [f64; 4],
@@ -218,14 +219,8 @@ impl CleatRun {
         };
         let fz_spectrum = signal::amplitude_spectrum(&fz, dt, Window::Rectangular, Some(1 << 16));
         let fx_spectrum = signal::amplitude_spectrum(&fx, dt, Window::Rectangular, Some(1 << 16));
-        let fz_peaks = prominent(
-            &fz_spectrum,
-            signal::find_peaks(&fz_spectrum, 15.0, 150.0, 8, 0.3),
-        );
-        let fx_peaks = prominent(
-            &fx_spectrum,
-            signal::find_peaks(&fx_spectrum, 15.0, 150.0, 8, 0.3),
-        );
+        let fz_peaks = resonances(&fz_spectrum, DOMINANT_RELATIVE, DOMINANT_MAX);
+        let fx_peaks = resonances(&fx_spectrum, DOMINANT_RELATIVE, DOMINANT_MAX);
         let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
         CleatAnalysis {
@@ -269,10 +264,29 @@ const PROMINENCE_HZ: f64 = 6.0;
 /// How far above the lower of its two neighbourhood minima a resonance peak must rise.
 const PROMINENCE_RATIO: f64 = 1.5;
 
+/// A dominant peak of a cleat spectrum is at least this fraction of the largest peak between
+/// 15 and 150 Hz ([`CleatAnalysis::fz_peaks`], [`CleatAnalysis::fx_peaks`]).
+pub const DOMINANT_RELATIVE: f64 = 0.3;
+/// At most this many dominant peaks per spectrum.
+const DOMINANT_MAX: usize = 5;
+
+/// The resonances of `sp` between 15 and 150 Hz, largest first, at most `max`: its local
+/// maxima of at least `min_relative` times the largest one that rise at least
+/// [`PROMINENCE_RATIO`] above the smallest amplitude within ±[`PROMINENCE_HZ`] on each side
+/// (the higher of the two minima), so resonances and not the ripple of the broad
+/// low-frequency pulse of the passage.
+#[must_use]
+pub fn resonances(sp: &signal::Spectrum, min_relative: f64, max: usize) -> Vec<Peak> {
+    prominent(
+        sp,
+        signal::find_peaks(sp, 15.0, 150.0, 8, min_relative),
+        max,
+    )
+}
+
 /// Keeps the peaks that rise at least [`PROMINENCE_RATIO`] above the smallest amplitude within
-/// ±[`PROMINENCE_HZ`] on each side (the higher of the two minima): resonances, not the ripple of
-/// the broad low-frequency pulse of the passage. At most 5, largest first.
-fn prominent(sp: &signal::Spectrum, peaks: Vec<Peak>) -> Vec<Peak> {
+/// ±[`PROMINENCE_HZ`] on each side (the higher of the two minima). At most `max`, largest first.
+fn prominent(sp: &signal::Spectrum, peaks: Vec<Peak>, max: usize) -> Vec<Peak> {
     let side_min = |lo: f64, hi: f64| {
         sp.frequency_hz
             .iter()
@@ -288,7 +302,7 @@ fn prominent(sp: &signal::Spectrum, peaks: Vec<Peak>) -> Vec<Peak> {
             let right = side_min(p.frequency_hz, p.frequency_hz + PROMINENCE_HZ);
             p.amplitude >= PROMINENCE_RATIO * left.max(right)
         })
-        .take(5)
+        .take(max)
         .collect()
 }
 

@@ -4,7 +4,8 @@
 //! the largest difference of the normalised envelopment curves at the five preloads; and for
 //! each cleat speed the NRMSE of Fz and Fx over the passage (RMS difference over the full
 //! model's peak-to-peak), the largest distance from each dominant full-model peak (15-150 Hz) to
-//! the nearest reduced-model peak, and the relative difference of the largest force excursions.
+//! the nearest reduced-model resonance ([`MATCH_RELATIVE`]), and the relative difference of the
+//! largest force excursions.
 //!
 //! The full model runs these rigs at [`REFERENCE_SEGMENTS`] belt segments, not at its default
 //! 128: at 128 its cleat-force excursions are not converged. Frictionless at 5 km/h its Fx
@@ -34,6 +35,16 @@ pub const PRELOADS: [f64; 5] = [2670.0, 4450.0, 6230.0, 8010.0, 9790.0];
 /// The cleat speeds of the agreement metrics, km/h (`ringtire compare`'s default).
 pub const SPEEDS_KMH: [f64; 5] = [20.0, 30.0, 40.0, 45.0, 60.0];
 const WINDOW: (f64, f64) = (-0.1, 0.5);
+
+/// A dominant peak of the full model (one of the two largest of [`cleat::resonances`] at
+/// [`cleat::DOMINANT_RELATIVE`]) is matched to the nearest resonance of the reduced model of
+/// at least this fraction of the reduced model's largest peak: half the dominance cutoff, so
+/// that a resonance both models have is not lost to the cutoff where its size relative to the
+/// largest peak differs a little between them. (At 30 km/h the full model's 79 Hz Fx peak is
+/// 33 % of its largest, the reduced model's 29 %.)
+pub const MATCH_RELATIVE: f64 = 0.15;
+/// At most this many reduced-model resonances per spectrum to match against.
+const MATCH_MAX: usize = 8;
 
 /// Cleat agreement at one speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,7 +102,11 @@ pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
     };
     let (fa, fb) = (full.analyse(), reduced.analyse());
     let mut peak_hz: f64 = 0.0;
-    for (pa, pb) in [(&fa.fz_peaks, &fb.fz_peaks), (&fa.fx_peaks, &fb.fx_peaks)] {
+    let candidates = |sp| cleat::resonances(sp, MATCH_RELATIVE, MATCH_MAX);
+    for (pa, pb) in [
+        (&fa.fz_peaks, candidates(&fb.fz_spectrum)),
+        (&fa.fx_peaks, candidates(&fb.fx_spectrum)),
+    ] {
         for p in pa.iter().take(2) {
             let d = pb
                 .iter()
@@ -476,6 +491,38 @@ mod tests {
             b.peak_force
         );
         assert!(b.nrmse_fz > 5e-3, "{}", b.nrmse_fz);
+    }
+
+    /// Two decaying ringings after t = 0: `a27` N at 27 Hz and `a_hi` N at `f_hi` Hz.
+    fn two_modes(a_hi: f64, f_hi: f64) -> impl Fn(f64) -> f64 {
+        move |t: f64| {
+            if t < 0.0 {
+                return 0.0;
+            }
+            let tau = std::f64::consts::TAU;
+            (-8.0 * t).exp() * (300.0 * (tau * 27.0 * t).sin() + a_hi * (tau * f_hi * t).sin())
+        }
+    }
+
+    #[test]
+    fn a_resonance_both_have_matches_across_the_dominance_cutoff() {
+        // The full model's 79 Hz peak is a third of its largest (dominant); the reduced
+        // model's is 27 % of its largest (below the 30 % cutoff of a dominant peak, above
+        // MATCH_RELATIVE): the same resonance, matched.
+        let full = run(1e-4, two_modes(100.0, 79.0));
+        let reduced = run(1e-4, two_modes(80.0, 79.0));
+        assert_eq!(full.analyse().fx_peaks.len(), 2);
+        assert_eq!(reduced.analyse().fx_peaks.len(), 1);
+        let a = cleat_agreement(&full, &reduced);
+        assert!(a.peak_hz < 0.5, "{}", a.peak_hz);
+        // Negative controls: without that resonance, or with it 6 Hz away, the match fails.
+        let b = cleat_agreement(&full, &run(1e-4, two_modes(0.0, 79.0)));
+        assert!(b.peak_hz > 40.0, "{}", b.peak_hz);
+        let c = cleat_agreement(&full, &run(1e-4, two_modes(80.0, 85.0)));
+        assert!(c.peak_hz > 5.0 && c.peak_hz < 7.0, "{}", c.peak_hz);
+        // Nor does a bump well under MATCH_RELATIVE count as the resonance.
+        let d = cleat_agreement(&full, &run(1e-4, two_modes(20.0, 79.0)));
+        assert!(d.peak_hz > 40.0, "{}", d.peak_hz);
     }
 
     #[test]

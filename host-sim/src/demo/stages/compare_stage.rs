@@ -103,7 +103,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         add(
             "peak_hz",
             fig("fig17-peaks.svg"),
-            "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest, at 20, 30, 40, 45, 60 km/h (those run)",
+            "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest resonance of at least 15 % of its largest peak, at 20, 30, 40, 45, 60 km/h (those run)",
             "Hz",
             a.cleat_max(|c| c.peak_hz),
             t.peak_hz,
