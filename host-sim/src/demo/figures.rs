@@ -33,6 +33,81 @@ fn find(runs: &[CleatRun], kmh: f64) -> Option<&CleatRun> {
     runs.iter().find(|r| (r.speed * 3.6 - kmh).abs() < 0.01)
 }
 
+/// The compare stage's cleat figures: Fz and Fx over the cleat and their spectra at the speed
+/// of `full` (30 km/h in the demo), the full model at `segments` belt segments (the compare's
+/// reference) against the reduced model at the default size.
+///
+/// # Errors
+/// A write error.
+pub fn compare_figures(
+    ctx: &mut Context,
+    tire: &TireFile,
+    full: &CleatRun,
+    reduced: &CleatRun,
+    segments: usize,
+) -> Result<()> {
+    let kmh = full.speed * 3.6;
+    let red = format!("reduced model ({}:{})", DEFAULT_SIZE.0, DEFAULT_SIZE.1);
+    let ref_name = format!("full model, {segments} segments");
+    for (k, name, file) in [
+        (2usize, "Fz", COMPARE_FZ_FIGURE),
+        (1, "Fx", COMPARE_FX_FIGURE),
+    ] {
+        let title = format!(
+            "{name} over a 10 mm cleat at {kmh:.0} km/h, 4450 N: the compare's reference, {}",
+            tire.name
+        );
+        plot::line_chart(
+            &ctx.path(file),
+            &Chart {
+                title: title.clone(),
+                x_label: "time from the cleat under the wheel centre (s)".into(),
+                y_label: format!("spindle force {name} (N)"),
+                series: vec![
+                    Series::new(ref_name.clone(), column(full, k), Style::Line),
+                    Series::new(red.clone(), column(reduced, k), Style::Dashed),
+                ],
+            },
+        )?;
+        ctx.figure("compare", file, &title, &format!("The runs the compare checks judge: the full model at {segments} belt segments (its cleat forces converged; the cleat stage's figures use its default 128) and the reduced model at the default size, spindle at the height of the 4450 N preload, wheel free."));
+    }
+    let (af, ar) = (full.analyse(), reduced.analyse());
+    let file = COMPARE_SPECTRA_FIGURE;
+    let title = format!(
+        "Spectra over the cleat passage at {kmh:.0} km/h: the compare's reference, {}",
+        tire.name
+    );
+    let series = [
+        (&af.fz_spectrum, "Fz", &ref_name, Style::Line, 0),
+        (&af.fx_spectrum, "Fx", &ref_name, Style::Line, 1),
+        (&ar.fz_spectrum, "Fz", &red, Style::Dashed, 0),
+        (&ar.fx_spectrum, "Fx", &red, Style::Dashed, 1),
+    ]
+    .into_iter()
+    .map(|(sp, f, m, style, c)| {
+        Series::new(format!("{f}, {m}"), band(sp, 0.0, 150.0), style).with_color(c)
+    })
+    .collect();
+    plot::line_chart(
+        &ctx.path(file),
+        &Chart {
+            title: title.clone(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "amplitude (N)".into(),
+            series,
+        },
+    )?;
+    ctx.figure("compare", file, &title, "Amplitude spectra over the passage window (-0.1 to 0.5 s) of the runs above: the peak check matches each of the full model's two largest resonances in Fz and Fx (15-150 Hz, at least 30 % of its largest) to the reduced model's nearest of at least 15 % of its largest.");
+    Ok(())
+}
+
+/// The compare stage's Fz figure.
+pub const COMPARE_FZ_FIGURE: &str = "compare-cleat-fz-30kmh.svg";
+/// The compare stage's Fx figure.
+pub const COMPARE_FX_FIGURE: &str = "compare-cleat-fx-30kmh.svg";
+/// The compare stage's spectra figure.
+pub const COMPARE_SPECTRA_FIGURE: &str = "compare-spectra-30kmh.svg";
+
 /// Figs. 13/14 (time histories and spectra at 30 km/h), Fig. 17 (waterfalls of both models and
 /// the peak frequencies against speed) and Fig. 18 (the orbits at 45 km/h).
 ///

@@ -306,6 +306,8 @@ pub struct SizeAgreement {
     pub envelop: Vec<(f64, f64)>,
     /// Per cleat speed.
     pub cleat: Vec<CleatAgreement>,
+    /// The reduced model's cleat runs, one per speed, as `cleat`.
+    pub cleat_runs: Vec<CleatRun>,
 }
 
 impl SizeAgreement {
@@ -358,11 +360,17 @@ pub fn size_agreement(
                 .map(|r| (f.preload, max_curve_diff(f, &r)))
         })
         .collect::<Result<_>>()?;
+    let cleat_runs = full
+        .cleat
+        .iter()
+        .map(|f| red::cleat_run(&mut su, 4450.0, &CLEAT, f.speed))
+        .collect::<Result<Vec<_>>>()?;
     let cleat = full
         .cleat
         .iter()
-        .map(|f| red::cleat_run(&mut su, 4450.0, &CLEAT, f.speed).map(|r| cleat_agreement(f, &r)))
-        .collect::<Result<_>>()?;
+        .zip(&cleat_runs)
+        .map(|(f, r)| cleat_agreement(f, r))
+        .collect();
     Ok(SizeAgreement {
         size: (n, m),
         stiffness_rel: rs.stiffness / fs.stiffness - 1.0,
@@ -370,6 +378,7 @@ pub fn size_agreement(
         at_preload: rs,
         envelop,
         cleat,
+        cleat_runs,
     })
 }
 

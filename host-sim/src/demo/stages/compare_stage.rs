@@ -39,12 +39,25 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         all.push(compare::size_agreement(&tire, &reference, n, m)?);
         pb.inc(1);
     }
+    // The runs the checks judge, at 30 km/h, drawn beside them (the cleat stage's figures show
+    // the full model at its default belt).
+    let at30 = |r: &&CleatRun| (r.speed * 3.6 - 30.0).abs() < 1e-6;
+    let pair = all.iter().find(|a| a.size == DEFAULT_SIZE).and_then(|a| {
+        Some((
+            runs.cleat.iter().find(at30)?,
+            a.cleat_runs.iter().find(at30)?,
+        ))
+    });
+    let drawn = pair.is_some();
+    if let Some((f, r)) = pair {
+        figures::compare_figures(ctx, &tire, f, r, runs.segments)?;
+    }
     let t = THRESHOLDS;
     let mut checks = Checks::new("compare");
     for a in &all {
         let (n, m) = a.size;
         let def = a.size == DEFAULT_SIZE;
-        let fig = |f: &'static str| if def { f } else { "compare-table" };
+        let fig = |f: &'static str| if def && drawn { f } else { "compare-table" };
         let model = &format!("reduced vs full ({} segments)", compare::REFERENCE_SEGMENTS);
         let mut add = |key: &str, figure: &str, what: &str, unit: &str, value: f64, limit: f64| {
             checks.add(
@@ -86,7 +99,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         );
         add(
             "nrmse_fz_percent",
-            fig("fig13-cleat-fz-30kmh.svg"),
+            fig(figures::COMPARE_FZ_FIGURE),
             "largest cleat NRMSE of Fz at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.nrmse_fz),
@@ -94,7 +107,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         );
         add(
             "nrmse_fx_percent",
-            fig("fig14-cleat-fx-30kmh.svg"),
+            fig(figures::COMPARE_FX_FIGURE),
             "largest cleat NRMSE of Fx at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.nrmse_fx),
@@ -102,7 +115,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         );
         add(
             "peak_hz",
-            fig("fig17-peaks.svg"),
+            fig(figures::COMPARE_SPECTRA_FIGURE),
             "largest distance of the full model's two main Fz and Fx peaks to the reduced model's nearest resonance of at least 15 % of its largest peak, at 20, 30, 40, 45, 60 km/h (those run)",
             "Hz",
             a.cleat_max(|c| c.peak_hz),
@@ -110,7 +123,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         );
         add(
             "peak_force_percent",
-            fig("fig13-cleat-fz-30kmh.svg"),
+            fig(figures::COMPARE_FZ_FIGURE),
             "largest relative difference of the force excursions, at 20, 30, 40, 45, 60 km/h (those run)",
             "%",
             100.0 * a.cleat_max(|c| c.peak_force),
