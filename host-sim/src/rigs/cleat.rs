@@ -274,12 +274,14 @@ const DOMINANT_MAX: usize = 5;
 /// maxima of at least `min_relative` times the largest one that rise at least
 /// [`PROMINENCE_RATIO`] above the smallest amplitude within ±[`PROMINENCE_HZ`] on each side
 /// (the higher of the two minima), so resonances and not the ripple of the broad
-/// low-frequency pulse of the passage.
+/// low-frequency pulse of the passage. Every local maximum is tested, so that the ripple's
+/// many small maxima cannot crowd a resonance out of the candidates (they did, at 45 km/h,
+/// for the reduced model's 69.4 Hz Fz resonance, the ninth largest maximum).
 #[must_use]
 pub fn resonances(sp: &signal::Spectrum, min_relative: f64, max: usize) -> Vec<Peak> {
     prominent(
         sp,
-        signal::find_peaks(sp, 15.0, 150.0, 8, min_relative),
+        signal::find_peaks(sp, 15.0, 150.0, usize::MAX, min_relative),
         max,
     )
 }

@@ -535,6 +535,31 @@ mod tests {
     }
 
     #[test]
+    fn a_resonance_is_found_among_the_ripple_of_the_passage() {
+        // The broad pulse of the passage (a 10 ms Gaussian), a 20 N shift after it (the window
+        // then cuts a step, whose spectrum ripples every 2 Hz over the pulse's), and a
+        // decaying 69 Hz ringing: its peak is under the ripple's eight largest maxima between
+        // 15 and 150 Hz, but it is the one resonance.
+        let f = |t: f64| {
+            let pulse = 800.0 * (-(t / 0.01).powi(2)).exp();
+            if t < 0.0 {
+                pulse
+            } else {
+                let tau = std::f64::consts::TAU;
+                pulse + 20.0 + 62.0 * (-8.0 * t).exp() * (tau * 69.0 * t).sin()
+            }
+        };
+        let a = run(1e-4, f).analyse();
+        let near =
+            |p: &[crate::signal::Peak]| p.iter().any(|p| (p.frequency_hz - 69.0).abs() < 1.0);
+        let top8 = crate::signal::find_peaks(&a.fz_spectrum, 15.0, 150.0, 8, 0.3);
+        assert!(!near(&top8), "{top8:?}");
+        assert!(near(&a.fz_peaks), "{:?}", a.fz_peaks);
+        // The ripple is not taken for a resonance.
+        assert_eq!(a.fz_peaks.len(), 1, "{:?}", a.fz_peaks);
+    }
+
+    #[test]
     fn at_time_interpolates_and_refuses_outside_the_record() {
         let w = [
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
