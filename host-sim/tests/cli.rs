@@ -491,6 +491,29 @@ fn compare_reports_the_agreement_metrics() {
     let c = &s["cleat"][0];
     assert!(c["nrmse_fz"].as_f64().is_some_and(|x| x < 0.10), "{c}");
     assert!(c["nrmse_fx"].as_f64().is_some_and(|x| x < 0.10), "{c}");
+    // The four excursions of each model, and the largest relative difference among them.
+    let e = &c["excursions"];
+    let mut largest: f64 = 0.0;
+    for k in ["fz_above", "fz_below", "fx_above", "fx_below"] {
+        let (f, r) = (e["full_n"][k].as_f64(), e["reduced_n"][k].as_f64());
+        assert!(
+            f.is_some_and(|f| f > 100.0) && r.is_some_and(|r| r > 100.0),
+            "{k}: {e}"
+        );
+        let rel = e["rel"][k].as_f64().expect("rel");
+        assert!((rel - (r.unwrap_or(0.0) / f.unwrap_or(1.0) - 1.0)).abs() < 1e-12);
+        largest = largest.max(rel.abs());
+    }
+    assert!(
+        c["peak_force_rel"]
+            .as_f64()
+            .is_some_and(|p| (p - largest).abs() < 1e-12),
+        "{c}"
+    );
+    // One size: the per-speed table on stderr.
+    let o = ringtire(&["compare", "--sizes", "12:24", "--speeds", "30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("Fz below steady"), "{}", stderr(&o));
 }
 
 #[test]

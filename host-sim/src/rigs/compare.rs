@@ -59,6 +59,33 @@ pub struct CleatAgreement {
     pub peak_hz: f64,
     /// Largest relative difference of the force excursions.
     pub peak_force: f64,
+    /// The full model's four force excursions, N: Fz above and below steady, Fx above and
+    /// below steady (each positive where the force goes that way).
+    pub excursions_full: [f64; 4],
+    /// The reduced model's, as `excursions_full`.
+    pub excursions_reduced: [f64; 4],
+}
+
+/// The names of the four excursions of [`CleatAgreement::excursions_full`].
+pub const EXCURSIONS: [&str; 4] = ["fz_above", "fz_below", "fx_above", "fx_below"];
+
+impl CleatAgreement {
+    /// The excursions as JSON: each model's four, N, and their relative differences.
+    #[must_use]
+    pub fn excursions_json(&self) -> Value {
+        let named = |e: &[f64; 4]| {
+            Value::Object(
+                EXCURSIONS
+                    .iter()
+                    .zip(e)
+                    .map(|(k, v)| ((*k).to_owned(), json!(v)))
+                    .collect(),
+            )
+        };
+        let rel: [f64; 4] =
+            std::array::from_fn(|i| self.excursions_reduced[i] / self.excursions_full[i] - 1.0);
+        json!({"full_n": named(&self.excursions_full), "reduced_n": named(&self.excursions_reduced), "rel": named(&rel)})
+    }
 }
 
 fn window(r: &CleatRun) -> Vec<[f64; 6]> {
@@ -138,6 +165,8 @@ pub fn cleat_agreement(full: &CleatRun, reduced: &CleatRun) -> CleatAgreement {
         nrmse_fx: nr(1),
         peak_hz,
         peak_force,
+        excursions_full: ea,
+        excursions_reduced: eb,
     }
 }
 
@@ -382,6 +411,37 @@ pub fn size_agreement(
     })
 }
 
+/// The cleat metrics speed by speed, with the four excursions (reduced / full, N, and the
+/// relative difference).
+fn per_speed_table(cl: &[CleatAgreement]) -> String {
+    let mut t = Table::new(&[
+        "km/h",
+        "NRMSE Fz",
+        "NRMSE Fx",
+        "peak Hz",
+        "Fz above steady",
+        "Fz below steady",
+        "Fx above steady",
+        "Fx below steady",
+    ]);
+    for c in cl {
+        let mut row = vec![
+            format!("{:.0}", c.speed_kmh),
+            format!("{:.1} %", 100.0 * c.nrmse_fz),
+            format!("{:.1} %", 100.0 * c.nrmse_fx),
+            format!("{:.1}", c.peak_hz),
+        ];
+        for (r, f) in c.excursions_reduced.iter().zip(&c.excursions_full) {
+            row.push(format!(
+                "{r:.0} / {f:.0} N ({:+.1} %)",
+                100.0 * (r / f - 1.0)
+            ));
+        }
+        t.row(row);
+    }
+    format!("per speed (excursions: reduced / full):\n{}", t.render())
+}
+
 /// Runs `ringtire compare`.
 ///
 /// # Errors
@@ -415,6 +475,8 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         "all within",
     ]);
     let mut js = Vec::new();
+    let mut per_speed = Vec::new();
+    let single = sizes.len() == 1;
     for (n, m) in sizes {
         let a = size_agreement(&tire, &reference, n, m)?;
         let (stiff, len) = (a.stiffness_rel, a.contact_length_rel);
@@ -426,6 +488,9 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         let pf = a.cleat_max(|c| c.peak_force);
         let ok = a.within();
         let cl = &a.cleat;
+        if single {
+            per_speed = cl.clone();
+        }
         t.row(vec![
             format!("{n}:{m}"),
             format!("{:+.1} %", 100.0 * stiff),
@@ -442,12 +507,17 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             "static": {"stiffness_rel": stiff, "contact_length_rel": len, "reduced_stiffness_n_m": rs.stiffness, "full_stiffness_n_m": fs.stiffness,
                 "reduced_contact_length_m": rs.contact_length, "full_contact_length_m": fs.contact_length},
             "envelop_max_ratio_diff": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
-            "cleat": cl.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force})).collect::<Vec<Value>>(),
+            "cleat": cl.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force, "excursions": c.excursions_json()})).collect::<Vec<Value>>(),
             "within_thresholds": ok,
         }));
     }
     out.human(&t.render());
     out.human("thresholds: stiffness 3 %, contact length 5 %, envelopment 0.05, NRMSE 10 %, peaks 3 Hz, peak forces 10 %");
+    if single {
+        out.human(&per_speed_table(&per_speed));
+    } else {
+        out.human("per speed, with the four force excursions: --sizes N:M (one size), or --json");
+    }
     out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "sizes": js}));
     Ok(())
 }
@@ -500,6 +570,22 @@ mod tests {
             b.peak_force
         );
         assert!(b.nrmse_fz > 5e-3, "{}", b.nrmse_fz);
+        // Each of the four excursions is the ringing's extreme (the steady force is 0 and
+        // 4450 N), 10 % larger in the second run.
+        let extreme = |sign: f64| {
+            (0..9000)
+                .map(|i| sign * ring(-0.4 + i as f64 * 1e-4))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        for (i, sign) in [1.0, -1.0, 1.0, -1.0].into_iter().enumerate() {
+            let (f, r) = (b.excursions_full[i], b.excursions_reduced[i]);
+            assert!(
+                (f - extreme(sign)).abs() < 0.02 * f,
+                "{i}: {f} against {}",
+                extreme(sign)
+            );
+            assert!((r / f - 1.1).abs() < 2e-3, "{i}: {r} / {f}");
+        }
     }
 
     /// Two decaying ringings after t = 0: `a27` N at 27 Hz and `a_hi` N at `f_hi` Hz.
