@@ -4,7 +4,7 @@ use super::Context;
 use super::config::DEFAULT_SIZE;
 use crate::error::Result;
 use crate::plot::{self, Chart, Series, Style};
-use crate::rigs::cleat::CleatRun;
+use crate::rigs::cleat::{CleatAnalysis, CleatRun};
 use crate::signal::Spectrum;
 use crate::tire_file::TireFile;
 use crate::wcet::CoreResult;
@@ -33,6 +33,44 @@ fn find(runs: &[CleatRun], kmh: f64) -> Option<&CleatRun> {
     runs.iter().find(|r| (r.speed * 3.6 - kmh).abs() < 0.01)
 }
 
+/// Writes the time history of spindle force `name` (record column `k`) over the cleat of two
+/// runs, each with its legend: the first solid, the second dashed.
+fn force_history(
+    ctx: &Context,
+    file: &str,
+    title: &str,
+    name: &str,
+    k: usize,
+    runs: [(&str, &CleatRun); 2],
+) -> Result<()> {
+    let [(na, a), (nb, b)] = runs;
+    plot::line_chart(
+        &ctx.path(file),
+        &Chart {
+            title: title.to_owned(),
+            x_label: "time from the cleat under the wheel centre (s)".into(),
+            y_label: format!("spindle force {name} (N)"),
+            series: vec![
+                Series::new(na, column(a, k), Style::Line),
+                Series::new(nb, column(b, k), Style::Dashed),
+            ],
+        },
+    )
+}
+
+/// The Fz and Fx spectra (0-150 Hz) of two runs' analyses, the first solid, the second
+/// dashed, Fz and Fx in their own colours.
+fn spectra_series(runs: [(&str, &CleatAnalysis); 2]) -> Vec<Series> {
+    runs.iter()
+        .zip([Style::Line, Style::Dashed])
+        .flat_map(|((name, a), style)| {
+            [(&a.fz_spectrum, "Fz", 0), (&a.fx_spectrum, "Fx", 1)].map(|(sp, f, c)| {
+                Series::new(format!("{f}, {name}"), band(sp, 0.0, 150.0), style).with_color(c)
+            })
+        })
+        .collect()
+}
+
 /// The compare stage's cleat figures: Fz and Fx over the cleat and their spectra at the speed
 /// of `full` (30 km/h in the demo), the full model at `segments` belt segments (the compare's
 /// reference) against the reduced model at the default size.
@@ -57,17 +95,13 @@ pub fn compare_figures(
             "{name} over a 10 mm cleat at {kmh:.0} km/h, 4450 N: the compare's reference, {}",
             tire.name
         );
-        plot::line_chart(
-            &ctx.path(file),
-            &Chart {
-                title: title.clone(),
-                x_label: "time from the cleat under the wheel centre (s)".into(),
-                y_label: format!("spindle force {name} (N)"),
-                series: vec![
-                    Series::new(ref_name.clone(), column(full, k), Style::Line),
-                    Series::new(red.clone(), column(reduced, k), Style::Dashed),
-                ],
-            },
+        force_history(
+            ctx,
+            file,
+            &title,
+            name,
+            k,
+            [(&ref_name, full), (&red, reduced)],
         )?;
         ctx.figure("compare", file, &title, &format!("The runs the compare checks judge: the full model at {segments} belt segments (its cleat forces converged; the cleat stage's figures use its default 128) and the reduced model at the default size, spindle at the height of the 4450 N preload, wheel free."));
     }
@@ -77,17 +111,7 @@ pub fn compare_figures(
         "Spectra over the cleat passage at {kmh:.0} km/h: the compare's reference, {}",
         tire.name
     );
-    let series = [
-        (&af.fz_spectrum, "Fz", &ref_name, Style::Line, 0),
-        (&af.fx_spectrum, "Fx", &ref_name, Style::Line, 1),
-        (&ar.fz_spectrum, "Fz", &red, Style::Dashed, 0),
-        (&ar.fx_spectrum, "Fx", &red, Style::Dashed, 1),
-    ]
-    .into_iter()
-    .map(|(sp, f, m, style, c)| {
-        Series::new(format!("{f}, {m}"), band(sp, 0.0, 150.0), style).with_color(c)
-    })
-    .collect();
+    let series = spectra_series([(&ref_name, &af), (&red, &ar)]);
     plot::line_chart(
         &ctx.path(file),
         &Chart {
@@ -132,18 +156,7 @@ pub fn cleat_figures(
                 "{name} over a 10 mm cleat at 30 km/h, 4450 N ({fig}), {}",
                 tire.name
             );
-            plot::line_chart(
-                &ctx.path(file),
-                &Chart {
-                    title: title.clone(),
-                    x_label: "time from the cleat under the wheel centre (s)".into(),
-                    y_label: format!("spindle force {name} (N)"),
-                    series: vec![
-                        Series::new("full model", column(f, k), Style::Line),
-                        Series::new(red.clone(), column(r, k), Style::Dashed),
-                    ],
-                },
-            )?;
+            force_history(ctx, file, &title, name, k, [("full model", f), (&red, r)])?;
             ctx.figure("cleat", file, &title, "The force the tire applies to the spindle, held at the height of the 4450 N preload, wheel free.");
         }
         let (af, ar) = (f.analyse(), r.analyse());
@@ -157,44 +170,23 @@ pub fn cleat_figures(
                 title: title.clone(),
                 x_label: "frequency (Hz)".into(),
                 y_label: "amplitude (N)".into(),
-                series: vec![
-                    Series::new(
-                        "Fz, full model",
-                        band(&af.fz_spectrum, 0.0, 150.0),
-                        Style::Line,
-                    )
-                    .with_color(0),
-                    Series::new(
-                        "Fx, full model",
-                        band(&af.fx_spectrum, 0.0, 150.0),
-                        Style::Line,
-                    )
-                    .with_color(1),
-                    Series::new(
-                        format!("Fz, {red}"),
-                        band(&ar.fz_spectrum, 0.0, 150.0),
-                        Style::Dashed,
-                    )
-                    .with_color(0),
-                    Series::new(
-                        format!("Fx, {red}"),
-                        band(&ar.fx_spectrum, 0.0, 150.0),
-                        Style::Dashed,
-                    )
-                    .with_color(1),
-                    Series::new(
-                        "paper: Fz peak 68 Hz",
-                        vec![(68.0, 0.0), (68.0, ymax)],
-                        Style::Dashed,
-                    )
-                    .with_color(0),
-                    Series::new(
-                        "paper: Fx peak 28 Hz",
-                        vec![(28.0, 0.0), (28.0, ymax)],
-                        Style::Dashed,
-                    )
-                    .with_color(1),
-                ],
+                series: spectra_series([("full model", &af), (&red, &ar)])
+                    .into_iter()
+                    .chain([
+                        Series::new(
+                            "paper: Fz peak 68 Hz",
+                            vec![(68.0, 0.0), (68.0, ymax)],
+                            Style::Dashed,
+                        )
+                        .with_color(0),
+                        Series::new(
+                            "paper: Fx peak 28 Hz",
+                            vec![(28.0, 0.0), (28.0, ymax)],
+                            Style::Dashed,
+                        )
+                        .with_color(1),
+                    ])
+                    .collect(),
             },
         )?;
         ctx.figure("cleat", file, &title, "Amplitude spectra over the passage window (-0.1 to 0.5 s), with the paper's 68 Hz vertical and 28 Hz fore/aft peaks.");
