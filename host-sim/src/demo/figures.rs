@@ -58,6 +58,19 @@ fn force_history(
     )
 }
 
+/// Writes an amplitude-spectrum chart.
+fn spectrum_chart(ctx: &Context, file: &str, title: &str, series: Vec<Series>) -> Result<()> {
+    plot::line_chart(
+        &ctx.path(file),
+        &Chart {
+            title: title.to_owned(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "amplitude (N)".into(),
+            series,
+        },
+    )
+}
+
 /// The Fz and Fx spectra (0-150 Hz) of two runs' analyses, the first solid, the second
 /// dashed, Fz and Fx in their own colours.
 fn spectra_series(runs: [(&str, &CleatAnalysis); 2]) -> Vec<Series> {
@@ -111,15 +124,11 @@ pub fn compare_figures(
         "Spectra over the cleat passage at {kmh:.0} km/h: the compare's reference, {}",
         tire.name
     );
-    let series = spectra_series([(&ref_name, &af), (&red, &ar)]);
-    plot::line_chart(
-        &ctx.path(file),
-        &Chart {
-            title: title.clone(),
-            x_label: "frequency (Hz)".into(),
-            y_label: "amplitude (N)".into(),
-            series,
-        },
+    spectrum_chart(
+        ctx,
+        file,
+        &title,
+        spectra_series([(&ref_name, &af), (&red, &ar)]),
     )?;
     ctx.figure("compare", file, &title, "Amplitude spectra over the passage window (-0.1 to 0.5 s) of the runs above: the peak check matches each of the full model's two largest resonances in Fz and Fx (15-150 Hz, at least 30 % of its largest) to the reduced model's nearest of at least 15 % of its largest.");
     Ok(())
@@ -164,30 +173,27 @@ pub fn cleat_figures(
         let ymax = top(&af.fz_spectrum).max(top(&af.fx_spectrum));
         let file = "fig13-spectra-30kmh.svg";
         let title = format!("Spectra over the cleat passage at 30 km/h, {}", tire.name);
-        plot::line_chart(
-            &ctx.path(file),
-            &Chart {
-                title: title.clone(),
-                x_label: "frequency (Hz)".into(),
-                y_label: "amplitude (N)".into(),
-                series: spectra_series([("full model", &af), (&red, &ar)])
-                    .into_iter()
-                    .chain([
-                        Series::new(
-                            "paper: Fz peak 68 Hz",
-                            vec![(68.0, 0.0), (68.0, ymax)],
-                            Style::Dashed,
-                        )
-                        .with_color(0),
-                        Series::new(
-                            "paper: Fx peak 28 Hz",
-                            vec![(28.0, 0.0), (28.0, ymax)],
-                            Style::Dashed,
-                        )
-                        .with_color(1),
-                    ])
-                    .collect(),
-            },
+        spectrum_chart(
+            ctx,
+            file,
+            &title,
+            spectra_series([("full model", &af), (&red, &ar)])
+                .into_iter()
+                .chain([
+                    Series::new(
+                        "paper: Fz peak 68 Hz",
+                        vec![(68.0, 0.0), (68.0, ymax)],
+                        Style::Dashed,
+                    )
+                    .with_color(0),
+                    Series::new(
+                        "paper: Fx peak 28 Hz",
+                        vec![(28.0, 0.0), (28.0, ymax)],
+                        Style::Dashed,
+                    )
+                    .with_color(1),
+                ])
+                .collect(),
         )?;
         ctx.figure("cleat", file, &title, "Amplitude spectra over the passage window (-0.1 to 0.5 s), with the paper's 68 Hz vertical and 28 Hz fore/aft peaks.");
     }
