@@ -70,6 +70,12 @@ pub struct CleatAgreement {
 pub const EXCURSIONS: [&str; 4] = ["fz_above", "fz_below", "fx_above", "fx_below"];
 
 impl CleatAgreement {
+    /// The agreement as JSON (`ringtire compare --json`'s `cleat[]` and the demo's summary).
+    #[must_use]
+    pub fn json(&self) -> Value {
+        json!({"speed_kmh": self.speed_kmh, "nrmse_fz": self.nrmse_fz, "nrmse_fx": self.nrmse_fx, "peak_hz": self.peak_hz, "peak_force_rel": self.peak_force, "excursions": self.excursions_json()})
+    }
+
     /// The excursions as JSON: each model's four, N, and their relative differences.
     #[must_use]
     pub fn excursions_json(&self) -> Value {
@@ -507,7 +513,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             "static": {"stiffness_rel": stiff, "contact_length_rel": len, "reduced_stiffness_n_m": rs.stiffness, "full_stiffness_n_m": fs.stiffness,
                 "reduced_contact_length_m": rs.contact_length, "full_contact_length_m": fs.contact_length},
             "envelop_max_ratio_diff": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
-            "cleat": cl.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force, "excursions": c.excursions_json()})).collect::<Vec<Value>>(),
+            "cleat": cl.iter().map(CleatAgreement::json).collect::<Vec<Value>>(),
             "within_thresholds": ok,
         }));
     }

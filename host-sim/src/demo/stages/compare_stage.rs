@@ -136,7 +136,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
             "stiffness_rel": a.stiffness_rel, "contact_length_rel": a.contact_length_rel,
             "reduced_stiffness_n_m": a.at_preload.stiffness,
             "envelop": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<_>>(),
-            "cleat": a.cleat.iter().map(|c| json!({"speed_kmh": c.speed_kmh, "nrmse_fz": c.nrmse_fz, "nrmse_fx": c.nrmse_fx, "peak_hz": c.peak_hz, "peak_force_rel": c.peak_force, "excursions": c.excursions_json()})).collect::<Vec<_>>(),
+            "cleat": a.cleat.iter().map(compare::CleatAgreement::json).collect::<Vec<_>>(),
             "within_thresholds": a.within()})).collect::<Vec<_>>()),
     );
     ctx.compare_sizes = all;
