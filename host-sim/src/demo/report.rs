@@ -80,7 +80,7 @@ pub fn html(
     );
     let _ = write!(
         h,
-        "<h1>ringtire validation report</h1>\n<p>Tire: <b>{}</b>. {} run{}, ringtire {}, created {} (UTC), total {:.1} s. The full nonlinear flexible-belt model (128 segments, 10 us) beside the real-time reduced model ({}:{}, 10 kHz, f64) and, where the paper (Dorfi 2004) gives one, its number.</p>\n",
+        "<h1>ringtire validation report</h1>\n<p>Tire: <b>{}</b>. {} run{}, ringtire {}, created {} (UTC), total {:.1} s. The full nonlinear flexible-belt model (128 segments, 10 us; {} segments in the compare stage, its reference there) beside the real-time reduced model ({}:{}, 10 kHz, f64) and, where the paper (Dorfi 2004) gives one, its number.</p>\n",
         escape(&tire),
         if args.quick {
             "Quick (<code>--quick</code>)"
@@ -95,6 +95,7 @@ pub fn html(
         env!("CARGO_PKG_VERSION"),
         super::summary::utc_now(),
         total_s,
+        crate::rigs::compare::REFERENCE_SEGMENTS,
         super::config::DEFAULT_SIZE.0,
         super::config::DEFAULT_SIZE.1,
     );
