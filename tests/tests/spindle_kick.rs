@@ -1,0 +1,170 @@
+//! The loaded, rolling tire's vertical dynamics in both models, without a road feature: the
+//! spindle, rolling steadily on a flat road under 4450 N, dips by 0.3 mm over 3 ms (a raised
+//! cosine) and comes back, and the Fz ringing that follows (the 68 Hz vertical mode of the
+//! loaded tire) is compared, the full model at the compare stage's 256 segments. It separates
+//! the tire's own vertical dynamics from the cleat's contact, whose force excursions the
+//! reduced model does not yet meet (README, "What is left of the excursions").
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)] // test code
+
+use ringtire::reduced::{DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin};
+use ringtire_host_sim::full::{
+    Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, Surface,
+};
+use ringtire_host_sim::reduced_host::{self, params_from_tire};
+use ringtire_host_sim::rigs::compare::REFERENCE_SEGMENTS;
+use ringtire_host_sim::rigs::{cleat, reduced};
+use ringtire_host_sim::tire_file::TireFile;
+
+/// Rolling before the kick, s.
+const LEAD: f64 = 1.0;
+/// Recorded after it, s.
+const AFTER: f64 = 0.12;
+/// Depth and duration of the dip, m and s.
+const DEPTH: f64 = 3e-4;
+const DURATION: f64 = 3e-3;
+const PRELOAD: f64 = 4450.0;
+
+/// The dip below the rolling height at time `t` from its start, m (positive down), and its
+/// rate, m/s.
+fn dip(t: f64) -> (f64, f64) {
+    if (0.0..=DURATION).contains(&t) {
+        let w = std::f64::consts::TAU / DURATION;
+        (
+            0.5 * DEPTH * (1.0 - (w * t).cos()),
+            0.5 * DEPTH * w * (w * t).sin(),
+        )
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// `(t, Fz)` from 50 ms before the kick, the full model.
+fn full_kick(tire: &TireFile, speed: f64) -> Vec<[f64; 2]> {
+    let params = FullParams::from_tire(tire, REFERENCE_SEGMENTS).unwrap();
+    let mut model = FullModel::new(params, ModelOptions::default()).unwrap();
+    let prep = cleat::prepare(&mut model, Surface::Flat, PRELOAD).unwrap();
+    let mut s = prep.state.clone();
+    let omega = speed / (model.params.unloaded_radius - prep.deflection / 3.0);
+    s.center_vel = [speed, 0.0];
+    s.omega = omega;
+    for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
+        let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
+        *v = [speed + omega * rz, -omega * rx];
+    }
+    s.t = 0.0;
+    let road = Road {
+        surface: Surface::Flat,
+        cleat: None,
+    };
+    let dt = model.dt();
+    let mut out = Vec::new();
+    for _ in 0..((LEAD + AFTER) / dt) as usize {
+        let (_, rate) = dip(s.t - LEAD + 0.5 * dt);
+        let ctl = Control {
+            spindle: Spindle::Velocity([speed, -rate]),
+            spin: Spin::Free { torque: 0.0 },
+            relax: 0.0,
+        };
+        let o = model.step(&mut s, &road, &ctl);
+        if s.t - LEAD > -0.05 {
+            out.push([s.t - LEAD, o.fz]);
+        }
+    }
+    out
+}
+
+/// `(t, Fz)` from 50 ms before the kick, the reduced model at its default size.
+fn reduced_kick(tire: &TireFile, speed: f64) -> Vec<[f64; 2]> {
+    let p = params_from_tire(tire).unwrap();
+    let model = reduced_host::build(&p, 10_000.0, DEFAULT_N, DEFAULT_M).unwrap();
+    let mut su = reduced::ReducedSetup::new(tire.clone(), model).unwrap();
+    let (d, _) = reduced::preload(&mut su, PRELOAD).unwrap();
+    let z = su.r0 - d;
+    let model = su.model.as_mut();
+    let dt = model.dt();
+    model.start_rolling(speed / su.tire.belt.radius, [speed, 0.0]);
+    let mut out = Vec::new();
+    for i in 0..((LEAD + AFTER) / dt).round() as usize {
+        // The settling coefficients for the first 0.1 s, as the cleat rig.
+        model.set_settling(i < 1000);
+        let t = i as f64 * dt;
+        let (depth, rate) = dip(t - LEAD);
+        let o = model.step(&Input {
+            spindle_position: [speed * t, z - depth],
+            spindle_velocity: [speed, -rate],
+            spin: RSpin::Torque(0.0),
+            friction: su.friction,
+            road: &FlatRoad as &dyn RoadProfile<f64>,
+        });
+        if t + dt - LEAD > -0.05 {
+            out.push([t + dt - LEAD, o.fz]);
+        }
+    }
+    out
+}
+
+/// The ringing after the kick, from 6 ms (after the dip) to the end: its RMS about the level
+/// before the kick, N, and its mean frequency from the first to the last upward zero
+/// crossing, Hz.
+fn ringing(r: &[[f64; 2]]) -> (f64, f64) {
+    let before: Vec<f64> = r.iter().filter(|s| s[0] < 0.0).map(|s| s[1]).collect();
+    let steady = before.iter().sum::<f64>() / before.len() as f64;
+    let after: Vec<[f64; 2]> = r
+        .iter()
+        .filter(|s| s[0] >= 2.0 * DURATION)
+        .map(|s| [s[0], s[1] - steady])
+        .collect();
+    let rms = (after.iter().map(|s| s[1] * s[1]).sum::<f64>() / after.len() as f64).sqrt();
+    let ups: Vec<f64> = after
+        .windows(2)
+        .filter(|w| w[0][1] < 0.0 && w[1][1] >= 0.0)
+        .map(|w| w[0][0] + (w[1][0] - w[0][0]) * -w[0][1] / (w[1][1] - w[0][1]))
+        .collect();
+    let (first, last) = (ups[0], ups[ups.len() - 1]);
+    (rms, (ups.len() - 1) as f64 / (last - first))
+}
+
+/// Measured (printed with `--nocapture`): RMS 85.7 / 84.4 N at 68.68 / 69.49 Hz at 30 km/h,
+/// 81.8 / 79.8 N at 68.31 / 68.91 Hz at 60 km/h (full / reduced). After a 3 mm semicircular
+/// cleat at 30 km/h the Fz ringing is 13 % weaker in the reduced model (RMS 59.6 / 51.7 N from
+/// 15 to 120 ms after the cleat passes the centre): the gap is in the cleat's contact, not in
+/// the loaded tire's vertical dynamics.
+#[test]
+fn the_loaded_tire_rings_alike_in_both_models_after_a_spindle_kick() {
+    let tire = TireFile::load_or_default(None).unwrap();
+    for kmh in [30.0, 60.0] {
+        let (full, red) = (
+            ringing(&full_kick(&tire, kmh / 3.6)),
+            ringing(&reduced_kick(&tire, kmh / 3.6)),
+        );
+        println!(
+            "{kmh} km/h: Fz ringing RMS {:.1} / {:.1} N, {:.2} / {:.2} Hz (full / reduced)",
+            full.0, red.0, full.1, red.1
+        );
+        // A ringing there to compare: the kick moves Fz by about 400 N.
+        assert!(
+            full.0 > 30.0,
+            "{kmh} km/h: full-model ringing {:.1} N",
+            full.0
+        );
+        let rel = red.0 / full.0 - 1.0;
+        assert!(
+            rel.abs() < 0.05,
+            "{kmh} km/h: ringing RMS {:.1} against {:.1} N ({:+.1} %)",
+            red.0,
+            full.0,
+            100.0 * rel
+        );
+        assert!(
+            (red.1 - full.1).abs() < 1.5,
+            "{kmh} km/h: ringing at {:.2} against {:.2} Hz",
+            red.1,
+            full.1
+        );
+    }
+}
