@@ -50,12 +50,7 @@ fn full_kick(tire: &TireFile, speed: f64) -> Vec<[f64; 2]> {
     let prep = cleat::prepare(&mut model, Surface::Flat, PRELOAD).unwrap();
     let mut s = prep.state.clone();
     let omega = speed / (model.params.unloaded_radius - prep.deflection / 3.0);
-    s.center_vel = [speed, 0.0];
-    s.omega = omega;
-    for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
-        let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
-        *v = [speed + omega * rz, -omega * rx];
-    }
+    s.roll_rigidly([speed, 0.0], omega);
     s.t = 0.0;
     let road = Road {
         surface: Surface::Flat,

@@ -139,6 +139,30 @@ pub struct State {
 }
 
 impl State {
+    /// The velocity of a point at `p` that moves with the spindle and turns about it at the
+    /// rim's spin, m/s.
+    #[inline]
+    #[must_use]
+    pub fn rigid_velocity(&self, p: [f64; 2]) -> [f64; 2] {
+        let (rx, rz) = (p[0] - self.center[0], p[1] - self.center[1]);
+        [
+            self.center_vel[0] + self.omega * rz,
+            self.center_vel[1] - self.omega * rx,
+        ]
+    }
+
+    /// Sets the spindle moving at `center_vel` (m/s) and the rim and the whole belt turning
+    /// rigidly about it at `omega` (rad/s, positive rolling forward): each node's velocity
+    /// becomes that of the rigid motion; the positions stay as they are.
+    pub fn roll_rigidly(&mut self, center_vel: [f64; 2], omega: f64) {
+        self.center_vel = center_vel;
+        self.omega = omega;
+        for i in 0..self.pos.len() {
+            let v = self.rigid_velocity(self.pos[i]);
+            self.vel[i] = v;
+        }
+    }
+
     /// Whether every value is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
@@ -668,10 +692,7 @@ impl FullModel {
             if relax > 0.0 {
                 let rx = s.pos[i][0] - s.center[0];
                 let rz = s.pos[i][1] - s.center[1];
-                let vr = [
-                    s.center_vel[0] + s.omega * rz,
-                    s.center_vel[1] - s.omega * rx,
-                ];
+                let vr = s.rigid_velocity(s.pos[i]);
                 let da = [relax * (s.vel[i][0] - vr[0]), relax * (s.vel[i][1] - vr[1])];
                 a[0] -= da[0];
                 a[1] -= da[1];

@@ -143,12 +143,7 @@ pub fn run_speed(
     } else {
         [0.0, 0.0]
     };
-    s.center_vel = cv;
-    s.omega = omega;
-    for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
-        let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
-        *v = [cv[0] + omega * rz, cv[1] - omega * rx];
-    }
+    s.roll_rigidly(cv, omega);
     s.t = 0.0;
     let ctl = Control {
         spindle,

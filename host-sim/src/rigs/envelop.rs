@@ -126,12 +126,7 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
     };
     let re = model.params.unloaded_radius - deflection / 3.0;
     let omega = speed / re;
-    s.center_vel = [speed, 0.0];
-    s.omega = omega;
-    for (p, v) in s.pos.iter().zip(s.vel.iter_mut()) {
-        let (rx, rz) = (p[0] - s.center[0], p[1] - s.center[1]);
-        *v = [speed + omega * rz, -omega * rx];
-    }
+    s.roll_rigidly([speed, 0.0], omega);
     let ctl = Control {
         spindle: Spindle::Velocity([speed, 0.0]),
         spin: Spin::Free { torque: 0.0 },
