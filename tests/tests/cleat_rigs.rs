@@ -18,13 +18,21 @@ use ringtire_host_sim::tire_file::TireFile;
 const CLEAT: CleatShape = CleatShape::Semicircular { radius: 0.01 };
 
 fn full_run(tire: &TireFile, segments: usize, kmh: f64) -> CleatRun {
+    full_run_over(tire, segments, &CLEAT, kmh)
+}
+
+fn full_run_over(tire: &TireFile, segments: usize, shape: &CleatShape, kmh: f64) -> CleatRun {
     let p = FullParams::from_tire(tire, segments).unwrap();
     let mut m = FullModel::new(p, ModelOptions::default()).unwrap();
     let prep = cleat::prepare(&mut m, Surface::Flat, 4450.0).unwrap();
-    cleat::run_speed(&mut m, &prep, Surface::Flat, &CLEAT, kmh / 3.6).unwrap()
+    cleat::run_speed(&mut m, &prep, Surface::Flat, shape, kmh / 3.6).unwrap()
 }
 
 fn reduced_run(tire: &TireFile, kmh: f64) -> CleatRun {
+    reduced_run_over(tire, &CLEAT, kmh)
+}
+
+fn reduced_run_over(tire: &TireFile, shape: &CleatShape, kmh: f64) -> CleatRun {
     let p = params_from_tire(tire).unwrap();
     let model = reduced_host::build(
         &p,
@@ -34,7 +42,14 @@ fn reduced_run(tire: &TireFile, kmh: f64) -> CleatRun {
     )
     .unwrap();
     let mut su = ReducedSetup::new(tire.clone(), model).unwrap();
-    reduced::cleat_run(&mut su, 4450.0, &CLEAT, kmh / 3.6).unwrap()
+    reduced::cleat_run(&mut su, 4450.0, shape, kmh / 3.6).unwrap()
+}
+
+/// The four force excursions from the steady level: Fz above and below, Fx above and below, N.
+fn excursions(r: &CleatRun) -> [f64; 4] {
+    let e = r.analyse().extremes;
+    let [sx, sz] = r.steady;
+    [e[0] - sz, sz - e[1], e[2] - sx, sx - e[3]]
 }
 
 /// Standard deviation of Fx and Fz over the steady window, 0.2 to 0.1 s before the cleat
@@ -118,14 +133,41 @@ fn the_reduced_rigs_take_the_friction_from_the_tire_file() {
 #[test]
 fn the_compare_reference_is_converged_in_its_segments() {
     let tire = TireFile::load_or_default(None).unwrap();
-    let exc = |r: &CleatRun| {
-        let e = r.analyse().extremes;
-        let [sx, sz] = r.steady;
-        [e[0] - sz, sz - e[1], e[2] - sx, sx - e[3]]
-    };
-    let a = exc(&full_run(&tire, REFERENCE_SEGMENTS, 60.0));
-    let b = exc(&full_run(&tire, 2 * REFERENCE_SEGMENTS, 60.0));
+    let a = excursions(&full_run(&tire, REFERENCE_SEGMENTS, 60.0));
+    let b = excursions(&full_run(&tire, 2 * REFERENCE_SEGMENTS, 60.0));
     for (x, y) in a.iter().zip(&b) {
         assert!((x / y - 1.0).abs() < 0.02, "{a:?} against {b:?}");
+    }
+}
+
+/// A bump the material carries through the footprint drives the fore-aft mode as in the full
+/// model: the reduced model's material moves along the belt at `Ω(R + w_res)` there, not at the
+/// standing footprint's `Ω(R − s²/(2R))`. A trapezoid 5 mm high, 10 mm across the top and
+/// 300 mm at the base, long enough that the retained modes take it, with the tread sticking:
+/// measured +1.9 / +3.2 % (30 km/h) and +1.3 / +2.2 % (60 km/h) on the Fx excursions above and
+/// below steady, against +8.6 / +13.1 and +9.6 / +13.4 % with the standing footprint's material
+/// speed everywhere. The Fz peak agrees within 1 %.
+#[test]
+fn a_long_bump_drives_the_fore_aft_mode_as_in_the_full_model() {
+    let tire = TireFile::load_or_default(None).unwrap();
+    let bump = CleatShape::Trapezoidal {
+        height: 0.005,
+        top_width: 0.01,
+        bottom_width: 0.3,
+    };
+    for kmh in [30.0, 60.0] {
+        let full = excursions(&full_run_over(&tire, REFERENCE_SEGMENTS, &bump, kmh));
+        let red = excursions(&reduced_run_over(&tire, &bump, kmh));
+        let rel: Vec<f64> = red.iter().zip(&full).map(|(r, f)| r / f - 1.0).collect();
+        assert!(
+            rel[0].abs() < 0.03,
+            "{kmh} km/h: Fz peak {red:?} against {full:?}"
+        );
+        for k in [2, 3] {
+            assert!(
+                rel[k].abs() < 0.05,
+                "{kmh} km/h: Fx excursions {red:?} against {full:?} ({rel:?})"
+            );
+        }
     }
 }

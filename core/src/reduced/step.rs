@@ -29,8 +29,13 @@
 //! - **Residual flexibility between elements.** The truncated modes' static displacement
 //!   `C(Δ)` and slope `C'(Δ)` from the neighbours' loads of the previous step move each element,
 //!   so the belt conforms to a road feature narrower than the retained modes.
-//! - **Material speed.** The material moves along the belt at `Ω·R`: its tangential part is
-//!   `Ω(R − s²/(2R))` to second order, which sets the effective rolling radius.
+//! - **Material speed.** The inextensible belt's tangential displacement grows along it as
+//!   `v' = −w − s²/(2R)` to second order. The modes carry the linear part; the rest, `q = w_res +
+//!   s²/(2R)` (the residual dent and the bent belt's shortening), moves the material along the
+//!   belt at `Ω·w_res − ∫ Dq/Dt dφ` on top of `Ω·R` and the modes' rate, with `Dq/Dt` the rate at
+//!   the moving element. Under a pattern that stands still under the spindle (the footprint)
+//!   that is `Ω(R − s²/(2R))`, which sets the effective rolling radius; under one the material
+//!   carries (a road feature in the footprint) the material moves on at `Ω(R + w_res)`.
 
 use super::coefficients::Coefficients;
 use super::road::RoadProfile;
@@ -131,6 +136,11 @@ pub struct State<T: Float, const N: usize, const M: usize> {
     /// (negative: inward), for the residual flexibility between elements. Moves with the
     /// elements as `shear` does.
     pub load: [T; M],
+    /// The belt's length term `q = w_res + s²/(2R)` at each element in the previous step, m (see
+    /// [`step`]), for its rate at the moving element. Moves with the elements as `shear` does.
+    pub length_term: [T; M],
+    /// Whether `length_term` holds the previous step's value at each element.
+    pub length_term_set: [bool; M],
     /// Position of the contact elements, which move with the belt: element `j` sits at
     /// `φ_j + grid_offset·Δφ`, `0 <= grid_offset < 1`. When the offset passes a whole spacing
     /// the elements are relabelled by one and a fresh, unsheared element enters at the edge.
@@ -161,6 +171,8 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
             spin: T::ZERO,
             shear: [T::ZERO; M],
             load: [T::ZERO; M],
+            length_term: [T::ZERO; M],
+            length_term_set: [false; M],
             grid_offset: T::ZERO,
             prev_velocity: [T::ZERO; 2],
             primed: false,
@@ -187,6 +199,7 @@ impl<T: Float, const N: usize, const M: usize> State<T, N, M> {
             &self.vb,
             &self.shear,
             &self.load,
+            &self.length_term,
             &scalars,
         ] {
             for chunk in field.chunks(BLOCK) {
@@ -541,6 +554,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (j0, j1) = reach_range::<M>(0, M, |j| c.er.get(j).is_some_and(|e| may_reach(*e)));
     // (Clamped here too, so that the compiler sees every index below M.)
     let j1 = j1.min(M);
+    // The belt's length term and its rate are taken over all of these elements (the bent belt
+    // around the footprint).
+    let (b0, b1) = (j0, j1);
     // Radial belt displacement and the belt's slope at those elements, summed mode by mode
     // along the tables' rows (contiguous, so the element loop vectorises where the target
     // can): w_j = Σ a'cos nφ_j + b'sin nφ_j and s_j = w'_j − v_j = Σ (n − 1/n)(b'cos nφ_j −
@@ -582,7 +598,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
     let j1 = j1.min(M);
     // Element j moves by Σ_k C(|j − k|Δφ)·F_k and turns by Σ_k sgn(j − k)·C'(|j − k|Δφ)·F_k
-    // (both zero at j = k).
+    // (both zero at j = k): at every element of the bent belt, for its length term below.
     let mut wres = [T::ZERO; M];
     let mut sres = [T::ZERO; M];
     if load_abs > T::ZERO {
@@ -596,8 +612,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let (k0, k1) = reach_range::<M>(0, M, |k| s.load.get(k).is_some_and(|f| *f != T::ZERO));
         let loads = s.load.get(k0..k1).unwrap_or(&[]);
         let block = BLOCK.min(M);
-        let mut j = j0;
-        while j < j1 {
+        let mut j = b0;
+        while j < b1 {
             let base = j.min(M - block);
             let (mut acc_w, mut acc_s) = ([T::ZERO; BLOCK], [T::ZERO; BLOCK]);
             for (k, &f) in (k0..).zip(loads) {
@@ -790,6 +806,48 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             (*comp, *hit) = (sum, count);
         }
     }
+    // The material's speed along the belt beyond the modes' (module docs): the tangential
+    // displacement the modes leave out grows along the belt at −q, q = w_res + s²/(2R), so the
+    // material moves along it at Ω·w_res − ∫ Dq/Dt dφ, with Dq/Dt at the moving element from
+    // the previous step (zero where there is none yet). The integral runs from both ends of
+    // the bent belt, halved, and the belt beyond either end is taken as standing still under
+    // the spindle (Dq/Dt = Ω·q'), so that under a standing pattern it is exactly −Ω·q.
+    let mut rate = [T::ZERO; M];
+    let mut total = T::ZERO;
+    for j in 0..M {
+        let (q, set) = (s.length_term[j], s.length_term_set[j]);
+        if j >= b0 && j < b1 {
+            let slope = sj[j] + sres[j];
+            let q_now = wres[j] + slope * slope * c.inv_2r;
+            if set {
+                rate[j] = (q_now - q) * c.inv_dt;
+                total += rate[j];
+            }
+            s.length_term[j] = q_now;
+            s.length_term_set[j] = true;
+        } else {
+            s.length_term[j] = T::ZERO;
+            s.length_term_set[j] = false;
+        }
+    }
+    let half = T::from_f64(0.5);
+    let ends = if b1 > b0 {
+        let (qa, qb) = (
+            s.length_term[b0.min(M - 1)],
+            s.length_term[(b1 - 1).min(M - 1)],
+        );
+        omega_b * (qa + qb) * half
+    } else {
+        T::ZERO
+    };
+    let mut carried = [T::ZERO; M];
+    let mut before = T::ZERO;
+    let half_dphi = c.dphi * half;
+    for j in 0..M {
+        let after = total - before - rate[j];
+        carried[j] = omega_b * wres[j] - half_dphi * (before - after) - ends;
+        before += rate[j];
+    }
     for j in 0..M {
         s.load[j] = T::ZERO;
         if j < j0 || j >= j1 || !reach[j] || hits[j] == 0 {
@@ -802,13 +860,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let tan = [-nrm[1], nrm[0]];
         let (wd, vd) = (wdj[j], vdj[j]);
         let dist = c.tread - compression[j] * T::from_f64(1.0 / SUB_RAYS as f64);
-        // Material velocity of the belt point. The inextensible belt's material moves along
-        // the belt at Ω·R: its tangential part is Ω(R + w + v') = Ω·R·√(1 − ψ²) ≈
-        // Ω(R − s²/(2R)) with the belt's rotation ψ = s/R to second order (the modes' linear
-        // v' = −w alone would make it Ω·R, too fast by ψ²/2 where the belt bends into the
-        // footprint).
+        // Material velocity of the belt point: radial Ω·s and the modes' rate; along the belt
+        // Ω·R, the modes' rate and the length term's part (`carried`, above). Under the
+        // standing footprint the latter is −Ω·s²/(2R): the material moves along the bent belt
+        // at Ω·R·√(1 − ψ²), ψ = s/R.
         let vr = wd + omega_b * slope;
-        let vt = vd + omega_b * (r - slope * slope * c.inv_2r);
+        let vt = vd + omega_b * r + carried[j];
         let vel = [
             vc[0] + vr * er[0] + vt * et[0],
             vc[1] + vr * er[1] + vt * et[1],
@@ -891,13 +948,17 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     if whole != 0 {
         let (old, old_load) = (s.shear, s.load);
+        let (old_q, old_set) = (s.length_term, s.length_term_set);
         for j in 0..M {
             let i = j as i64 - whole;
-            (s.shear[j], s.load[j]) = if i >= 0 && (i as usize) < M {
-                (old[i as usize], old_load[i as usize])
+            if i >= 0 && (i as usize) < M {
+                let i = i as usize;
+                (s.shear[j], s.load[j]) = (old[i], old_load[i]);
+                (s.length_term[j], s.length_term_set[j]) = (old_q[i], old_set[i]);
             } else {
-                (T::ZERO, T::ZERO)
-            };
+                (s.shear[j], s.load[j]) = (T::ZERO, T::ZERO);
+                (s.length_term[j], s.length_term_set[j]) = (T::ZERO, false);
+            }
         }
     }
 
