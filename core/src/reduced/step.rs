@@ -812,38 +812,46 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // the previous step (zero where there is none yet). The integral runs from both ends of
     // the bent belt, halved, and the belt beyond either end is taken as standing still under
     // the spindle (Dq/Dt = Ω·q'), so that under a standing pattern it is exactly −Ω·q.
+    let (b0, b1) = (b0.min(M), b1.min(M));
     let mut rate = [T::ZERO; M];
     let mut total = T::ZERO;
-    for j in 0..M {
-        let (q, set) = (s.length_term[j], s.length_term_set[j]);
-        if j >= b0 && j < b1 {
-            let slope = sj[j] + sres[j];
-            let q_now = wres[j] + slope * slope * c.inv_2r;
-            if set {
-                rate[j] = (q_now - q) * c.inv_dt;
-                total += rate[j];
-            }
-            s.length_term[j] = q_now;
-            s.length_term_set[j] = true;
-        } else {
-            s.length_term[j] = T::ZERO;
-            s.length_term_set[j] = false;
+    let q_range = (
+        s.length_term.get_mut(b0..b1),
+        s.length_term_set.get_mut(b0..b1),
+        rate.get_mut(b0..b1),
+        sj.get(b0..b1),
+        sres.get(b0..b1),
+        wres.get(b0..b1),
+    );
+    if let (Some(q), Some(set), Some(rate), Some(sj), Some(sres), Some(wres)) = q_range {
+        let rows = q.iter_mut().zip(set.iter_mut()).zip(rate.iter_mut());
+        for (((q, set), rate), ((sj, sres), wres)) in rows.zip(sj.iter().zip(sres).zip(wres)) {
+            let slope = *sj + *sres;
+            let q_now = *wres + slope * slope * c.inv_2r;
+            let r = (q_now - *q) * c.inv_dt;
+            *rate = if *set { r } else { T::ZERO };
+            total += *rate;
+            (*q, *set) = (q_now, true);
         }
     }
+    for j in (0..b0).chain(b1..M) {
+        (s.length_term[j], s.length_term_set[j]) = (T::ZERO, false);
+    }
     let half = T::from_f64(0.5);
-    let ends = if b1 > b0 {
-        let (qa, qb) = (
-            s.length_term[b0.min(M - 1)],
-            s.length_term[(b1 - 1).min(M - 1)],
-        );
-        omega_b * (qa + qb) * half
-    } else {
-        T::ZERO
+    let ends = match (s.length_term.get(b0), b1.checked_sub(1)) {
+        (Some(qa), Some(last)) if b1 > b0 => {
+            omega_b * (*qa + s.length_term[last.min(M - 1)]) * half
+        }
+        _ => T::ZERO,
     };
+    // Only the elements evaluated in full need it; the sum of the rates before each.
     let mut carried = [T::ZERO; M];
     let mut before = T::ZERO;
+    for r in rate.get(b0..j0.max(b0)).unwrap_or(&[]) {
+        before += *r;
+    }
     let half_dphi = c.dphi * half;
-    for j in 0..M {
+    for j in j0..j1 {
         let after = total - before - rate[j];
         carried[j] = omega_b * wres[j] - half_dphi * (before - after) - ends;
         before += rate[j];
