@@ -809,10 +809,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // The material's speed along the belt beyond the modes' (module docs): the tangential
     // displacement the modes leave out grows along the belt at −q, q = w_res + s²/(2R), so the
     // material moves along it at Ω·w_res − ∫ Dq/Dt dφ, with Dq/Dt at the moving element from
-    // the previous step (zero where there is none yet). The integral runs from both ends of
+    // the previous step (zero where there is none yet, and in the first step after a bad
+    // input). The integral runs from both ends of
     // the bent belt, halved, and the belt beyond either end is taken as standing still under
     // the spindle (Dq/Dt = Ω·q'), so that under a standing pattern it is exactly −Ω·q.
     let (b0, b1) = (b0.min(M), b1.min(M));
+    let primed = s.primed;
     let mut rate = [T::ZERO; M];
     let mut total = T::ZERO;
     let q_range = (
@@ -829,7 +831,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             let slope = *sj + *sres;
             let q_now = *wres + slope * slope * c.inv_2r;
             let r = (q_now - *q) * c.inv_dt;
-            *rate = if *set { r } else { T::ZERO };
+            // (Not after a bad input: the previous value may be many periods old.)
+            *rate = if *set && primed { r } else { T::ZERO };
             total += *rate;
             (*q, *set) = (q_now, true);
         }
