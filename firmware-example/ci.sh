@@ -23,11 +23,6 @@ out="$root/target/firmware"
 mkdir -p "$out"
 cd "$root"
 export CARGO_TERM_COLOR=never
-# No rustc probe cache: on this kind of VM (cargo 1.95) a rustc target-info probe during the
-# workspace clippy run once read another process's diagnostics as its source and failed, cargo
-# cached the failure in target/.rustc_info.json, and every later build in that target dir
-# failed with "failed to run `rustc` to learn about target-specific information".
-export CARGO_CACHE_RUSTC_INFO=0
 
 step() { printf '\n== firmware: %s\n' "$*"; }
 as_root() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
