@@ -10,6 +10,7 @@ pub mod error;
 pub mod full;
 pub mod modal_file;
 pub mod output;
+pub mod output_file;
 pub mod plot;
 pub mod reduced_host;
 pub mod rigs;

@@ -128,26 +128,6 @@ fn check_svg(path: &Path) -> Result<()> {
     }
 }
 
-/// Writes `text` to `path` whole: to a temporary name beside it, then renamed.
-///
-/// # Errors
-/// [`Error::Write`].
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{file_name}.tmp{}", std::process::id()));
-    let write = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
-    write.map_err(|source| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::Write {
-            path: path.to_path_buf(),
-            source,
-        }
-    })
-}
-
 /// Renders an x-y chart to an SVG file.
 ///
 /// # Errors
@@ -226,7 +206,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
         draw_legend(&mut c)?;
         root.present().map_err(draw_err)?;
     }
-    write_atomic(path, &svg)
+    crate::output_file::write_text(path, &svg)
 }
 
 /// A grouped bar chart: one group of bars per category, one bar per named component.
@@ -310,5 +290,5 @@ pub fn bar_chart(path: &Path, chart: &BarChart) -> Result<()> {
         draw_legend(&mut c)?;
         root.present().map_err(draw_err)?;
     }
-    write_atomic(path, &svg)
+    crate::output_file::write_text(path, &svg)
 }

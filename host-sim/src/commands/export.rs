@@ -9,7 +9,7 @@ use ringtire::float::Float;
 use ringtire::reduced::coefficients::RATE_RANGE_HZ;
 use ringtire::reduced::{BlobScalar, CoefficientError, Coefficients, DEFAULT_M, DEFAULT_N};
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The name of the `static` in the generated Rust source.
 pub const STATIC_NAME: &str = "COEFFICIENTS";
@@ -110,10 +110,10 @@ fn export<T: Float + BlobScalar>(args: &ExportArgs, tire: &TireFile) -> Result<(
     };
     // Everything is built: now write, each file whole or not at all.
     if let (Some(path), Some(text)) = (&args.rust, &rust) {
-        crate::plot::write_atomic(path, text)?;
+        crate::output_file::write_text(path, text)?;
     }
     if let Some(path) = &args.blob {
-        write_bytes_atomic(path, &blob)?;
+        crate::output_file::write(path, &blob)?;
     }
     let e = Exported {
         scalar: T::TYPE_NAME,
@@ -155,25 +155,6 @@ fn rust_source<T: Float + BlobScalar>(
         Error::Model("reduced-model coefficients: cannot format the Rust source".to_owned())
     })?;
     Ok(text)
-}
-
-/// Writes `bytes` to a temporary file next to `path`, then renames it: the file is written
-/// whole or not at all.
-pub(crate) fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{file_name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|source| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::Write {
-                path: path.to_path_buf(),
-                source,
-            }
-        })
 }
 
 fn report(args: &ExportArgs, tire: &TireFile, e: &Exported) {

@@ -157,7 +157,7 @@ pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
 
 fn export(a: &ReplayExportArgs) -> Result<()> {
     let bytes = scenario(a.speed_kmh, a.steps, a.faults)?;
-    crate::commands::export::write_bytes_atomic(&a.out, &bytes)?;
+    crate::output_file::write(&a.out, &bytes)?;
     Out { json: false }.human(&format!(
         "replay inputs: cleat scenario at {} km/h, {} steps{} ({} bytes) -> {}",
         a.speed_kmh,

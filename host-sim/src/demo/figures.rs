@@ -390,7 +390,7 @@ pub fn step_histogram(ctx: &mut Context, file: &str, cores: &[CoreResult]) -> Re
     )?;
     ctx.figure("wcet", file, title, "Every step of every tire timed (HDR histograms); the legend gives median, p99 and the largest step time of each core.");
     let name = "wcet-histogram.csv";
-    plot::write_atomic(&ctx.path(name), &csv)?;
+    crate::output_file::write_text(&ctx.path(name), &csv)?;
     ctx.csv.push(name.into());
     Ok(())
 }

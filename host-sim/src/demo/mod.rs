@@ -207,13 +207,13 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let doc = summary::document(&ctx, &records, args, total);
     let json = serde_json::to_string_pretty(&doc)
         .map_err(|e| Error::Model(format!("summary.json: {e}")))?;
-    crate::plot::write_atomic(&ctx.path("summary.json"), &json)?;
-    crate::plot::write_atomic(
+    crate::output_file::write_text(&ctx.path("summary.json"), &json)?;
+    crate::output_file::write_text(
         &ctx.path("checks.md"),
         &summary::markdown(&ctx, &records, total),
     )?;
     let html = report::html(&ctx, &records, args, total)?;
-    crate::plot::write_atomic(&ctx.path("report.html"), &html)?;
+    crate::output_file::write_text(&ctx.path("report.html"), &html)?;
     let failed: Vec<&str> = records
         .iter()
         .filter(|r| r.error.is_some())

@@ -104,7 +104,7 @@ pub fn write_csv(path: &Path, rig: &str, runs: &[(String, &History)]) -> Result<
         "# ringtire {rig}: forces and moment the tire applies to the spindle, ISO 8855 axes (x forward, z up, y left), SI units\n"
     );
     text.push_str(&String::from_utf8_lossy(&bytes));
-    crate::plot::write_atomic(path, &text)
+    crate::output_file::write_text(path, &text)
 }
 
 /// When set, [`progress`] hands out hidden bars: a caller that draws its own progress (the

@@ -176,7 +176,7 @@ pub fn envelopment(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
             }
         }
     }
-    plot::write_atomic(&ctx.path(csv), &text)?;
+    crate::output_file::write_text(&ctx.path(csv), &text)?;
     ctx.csv.push(csv.into());
     pb.inc(1);
     let m = |c: &[Envelopment]| {

@@ -62,7 +62,7 @@ pub fn static_load(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
             ));
         }
     }
-    plot::write_atomic(&ctx.path(csv), &text)?;
+    crate::output_file::write_text(&ctx.path(csv), &text)?;
     ctx.csv.push(csv.into());
     pb.inc(1);
     let at = |a: &static_rig::AtPreload| json!({"load_n": a.load, "deflection_m": a.deflection, "stiffness_n_m": a.stiffness, "contact_length_m": a.contact_length, "footprint_stiffness_n_m": a.footprint_stiffness});
