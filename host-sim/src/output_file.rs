@@ -2,7 +2,8 @@
 //!
 //! A regular file (or a new path) is written to a temporary name beside it and renamed over
 //! it, so that a reader never sees half a file and a failed run leaves the old file as it
-//! was. A symbolic link is followed: the file it names is replaced, and the link stays.
+//! was. A symbolic link is followed: the file it names is replaced (or made), and the link
+//! stays.
 //!
 //! A path that names something other than a regular file (`/dev/null`, `/dev/stdout`, a
 //! FIFO, a terminal) is opened and written in place. Renaming over it would replace the
@@ -28,12 +29,9 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     match std::fs::metadata(path) {
         // Follows links: what the path finally names.
         Ok(meta) if !meta.is_file() && !meta.is_dir() => write_in_place(path, bytes).map_err(fail),
-        Ok(meta) if meta.is_file() => {
-            let target = real_path(path).map_err(fail)?;
-            write_renamed(&target, bytes).map_err(fail)
-        }
-        // A directory: the rename fails with the system's own message.
-        _ => write_renamed(path, bytes).map_err(fail),
+        // A regular file, a new path, or a directory (whose rename fails with the system's
+        // own message).
+        _ => write_renamed(&link_target(path), bytes).map_err(fail),
     }
 }
 
@@ -45,13 +43,24 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     write(path, text.as_bytes())
 }
 
-/// The file a path finally names: the path itself unless it is a symbolic link.
-fn real_path(path: &Path) -> std::io::Result<PathBuf> {
-    if std::fs::symlink_metadata(path)?.file_type().is_symlink() {
-        std::fs::canonicalize(path)
-    } else {
-        Ok(path.to_path_buf())
+/// Longest chain of symbolic links followed (Linux's own limit).
+const MAX_LINKS: usize = 40;
+
+/// The path a chain of symbolic links ends at, whether or not that exists yet: `path` itself
+/// when it is no link.
+fn link_target(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        let is_link = std::fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink());
+        let Some(next) = is_link.then(|| std::fs::read_link(&p).ok()).flatten() else {
+            break;
+        };
+        p = match p.parent() {
+            Some(dir) if next.is_relative() => dir.join(next),
+            _ => next,
+        };
     }
+    p
 }
 
 fn write_in_place(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -128,6 +137,26 @@ mod tests {
                 .is_symlink()
         );
         assert_eq!(std::fs::read_to_string(&file).unwrap(), "new\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_link_to_a_file_not_yet_there_stays_a_link_and_the_file_is_made() {
+        let dir = scratch("dangling");
+        let link = dir.join("latest.csv");
+        std::os::unix::fs::symlink("runs/first.csv", &link).unwrap();
+        std::fs::create_dir(dir.join("runs")).unwrap();
+        write_text(&link, "new\n").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(
+            std::fs::read_to_string(dir.join("runs/first.csv")).unwrap(),
+            "new\n"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
