@@ -51,8 +51,7 @@ const MAX_LINKS: usize = 40;
 fn link_target(path: &Path) -> PathBuf {
     let mut p = path.to_path_buf();
     for _ in 0..MAX_LINKS {
-        let is_link = std::fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink());
-        let Some(next) = is_link.then(|| std::fs::read_link(&p).ok()).flatten() else {
+        let Some(next) = is_link(&p).then(|| std::fs::read_link(&p).ok()).flatten() else {
             break;
         };
         p = match p.parent() {
@@ -61,6 +60,11 @@ fn link_target(path: &Path) -> PathBuf {
         };
     }
     p
+}
+
+/// Whether `path` itself is a symbolic link.
+fn is_link(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink())
 }
 
 fn write_in_place(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -97,6 +101,16 @@ mod tests {
         dir
     }
 
+    /// The names in a directory, sorted.
+    fn names_in(dir: &Path) -> Vec<std::ffi::OsString> {
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        names
+    }
+
     #[test]
     fn a_regular_file_is_replaced_whole_and_no_temporary_is_left() {
         let dir = scratch("regular");
@@ -104,10 +118,7 @@ mod tests {
         std::fs::write(&path, "old, longer than the new text\n").unwrap();
         write_text(&path, "new\n").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "new\n");
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names = names_in(&dir);
         assert_eq!(names, ["out.csv"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -130,12 +141,7 @@ mod tests {
         std::fs::write(&file, "old\n").unwrap();
         std::os::unix::fs::symlink(&file, &link).unwrap();
         write_text(&link, "new\n").unwrap();
-        assert!(
-            std::fs::symlink_metadata(&link)
-                .unwrap()
-                .file_type()
-                .is_symlink()
-        );
+        assert!(is_link(&link));
         assert_eq!(std::fs::read_to_string(&file).unwrap(), "new\n");
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -147,12 +153,7 @@ mod tests {
         std::os::unix::fs::symlink("runs/first.csv", &link).unwrap();
         std::fs::create_dir(dir.join("runs")).unwrap();
         write_text(&link, "new\n").unwrap();
-        assert!(
-            std::fs::symlink_metadata(&link)
-                .unwrap()
-                .file_type()
-                .is_symlink()
-        );
+        assert!(is_link(&link));
         assert_eq!(
             std::fs::read_to_string(dir.join("runs/first.csv")).unwrap(),
             "new\n"
@@ -177,10 +178,7 @@ mod tests {
             "the FIFO was replaced by a regular file"
         );
         assert_eq!(reader.join().unwrap(), "through the pipe\n");
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names = names_in(&dir);
         assert_eq!(names, ["pipe"], "no temporary file beside the FIFO");
         std::fs::remove_dir_all(&dir).unwrap();
     }
