@@ -142,6 +142,10 @@ pub struct CompareArgs {
     /// about 256; its rigs default to 128).
     #[arg(long, value_name = "N", default_value_t = crate::rigs::compare::REFERENCE_SEGMENTS)]
     pub segments: usize,
+    /// Drum radius of the cleat runs [m]; default: a flat road (the static and envelopment
+    /// rigs run on the flat road either way).
+    #[arg(long, value_name = "R")]
+    pub drum_radius: Option<String>,
     /// Print one JSON document on stdout.
     #[arg(long)]
     pub json: bool,

@@ -190,3 +190,163 @@ pub fn settle_at(
 pub fn flat() -> &'static dyn RoadProfile<f64> {
     &FlatRoad
 }
+
+/// A drum of radius `radius` (m) under a standing spindle, its axis at `(0, −radius)` so that
+/// its top is at the origin, turning with its top toward −x at `angular_velocity` (rad/s), with
+/// an optional cleat on it: the reduced model's view of the full model's
+/// [`Surface::Drum`](crate::full::Surface) road, as a height over x.
+///
+/// The cleat raises the surface along the drum's radius by its profile height `p(s)` at the
+/// drum's material coordinate `s = Rd·φ + travel` (`φ` from the top, toward +x, as in
+/// [`crate::full::Road::local`]; `travel` is how far the surface has turned, `Rd·ω·t`). The
+/// surface point over `x` is found by a fixed-point iteration on `(Rd + p)·sin φ = x` and lies at
+/// `z = (Rd + p)·cos φ − Rd`. The surface moves as the drum turns: `(−ω·(z + Rd), ω·x)`.
+#[derive(Clone, Copy, Debug)]
+pub struct DrumRoad<'a> {
+    /// Drum radius, m.
+    pub radius: f64,
+    /// Angular velocity, rad/s, positive with the top moving toward −x.
+    pub angular_velocity: f64,
+    /// How far the surface has turned past the top, m (`Rd·ω·t`).
+    pub travel: f64,
+    /// The cleat on the drum, in the drum's material coordinate.
+    pub cleat: Option<&'a crate::full::Cleat>,
+}
+
+/// Bisection steps for the surface point over x where the cleat may be: the bracket, at most
+/// `|x|·h/Rd²/DRUM_SCAN` wide, shrinks below 1e-15 rad.
+const DRUM_BISECTIONS: usize = 44;
+/// Samples of the bracket before the bisection, so that it takes the highest of several
+/// surface points over x (at a cleat's sides).
+const DRUM_SCAN: usize = 16;
+
+impl DrumRoad<'_> {
+    fn profile(&self, phi: f64) -> f64 {
+        self.cleat
+            .map_or(0.0, |c| c.height(self.radius * phi + self.travel))
+    }
+}
+
+impl RoadProfile<f64> for DrumRoad<'_> {
+    /// The highest surface point over `x`: at the root of `(Rd + p(φ))·sin φ = x` nearest the
+    /// top, between the cleat top's angle and the base circle's, `z = (Rd + p)·cos φ − Rd`
+    /// (the base circle's point where no cleat is); `−Rd` beyond the drum's width.
+    fn height(&self, x: f64) -> f64 {
+        let rd = self.radius;
+        if x.is_nan() || x.abs() >= rd {
+            return -rd;
+        }
+        let base = (x / rd).asin();
+        let top = self.max_height();
+        let (Some(cleat), true) = (self.cleat, top > 0.0) else {
+            return rd * base.cos() - rd;
+        };
+        // The surface over x lies between the base circle's angle and the cleat top's.
+        let high = (x / (rd + top)).asin();
+        let (c0, c1) = cleat.extent();
+        let s = |phi: f64| rd * phi + self.travel;
+        if s(base.max(high)) < c0 || s(base.min(high)) > c1 {
+            return rd * base.cos() - rd;
+        }
+        // The highest surface point over x: the first angle from the cleat top's toward the
+        // base circle's at which the surface reaches out to |x| (`g >= 0`), on a grid of
+        // DRUM_SCAN, then bisected; the base circle's point if none (it is a root itself).
+        let g = |phi: f64| (rd + self.profile(phi)) * phi.sin().abs() - x.abs();
+        let (mut a, mut b) = (high, base);
+        let mut found = false;
+        for k in 1..=DRUM_SCAN {
+            let phi = high + (base - high) * (k as f64 / DRUM_SCAN as f64);
+            if g(phi) >= 0.0 {
+                b = phi;
+                found = true;
+                break;
+            }
+            a = phi;
+        }
+        if !found {
+            return rd * base.cos() - rd;
+        }
+        for _ in 0..DRUM_BISECTIONS {
+            let mid = 0.5 * (a + b);
+            if g(mid) >= 0.0 {
+                b = mid;
+            } else {
+                a = mid;
+            }
+        }
+        let phi = 0.5 * (a + b);
+        (rd + self.profile(phi)) * phi.cos() - rd
+    }
+    fn max_height(&self) -> f64 {
+        self.cleat.map_or(0.0, crate::full::Cleat::max_height)
+    }
+    fn surface_velocity(&self, x: f64, z: f64) -> [f64; 2] {
+        let w = self.angular_velocity;
+        [-w * (z + self.radius), w * x]
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::float_cmp)]
+mod tests {
+    use super::*;
+    use crate::full::{Cleat, CleatShape, Road, Surface};
+
+    /// The drum's surface as a height over x lies on the full model's drum, whose clearance
+    /// is computed in the drum's polar coordinates ([`Road::clearance`]): with no cleat on the
+    /// base circle, and over a 10 mm semicircular and a 14 mm square cleat (their sides
+    /// included) as they turn past the top. Its surface velocity is the full model's.
+    #[test]
+    fn the_drum_surface_lies_on_the_full_model_drum() {
+        let (radius, w) = (1.25, 30.0 / 3.6 / 1.25);
+        for shape in [
+            CleatShape::Semicircular { radius: 0.01 },
+            CleatShape::Rectangular {
+                height: 0.014,
+                width: 0.014,
+            },
+        ] {
+            let cleat = Cleat::new(&shape, 0.3).unwrap();
+            let full = Road {
+                surface: Surface::Drum {
+                    radius,
+                    angular_velocity: w,
+                },
+                cleat: Some(cleat.clone()),
+            };
+            let mut worst: f64 = 0.0;
+            let mut on_cleat = 0;
+            for t in [0.0, 0.03, 0.036, 0.042] {
+                let drum = DrumRoad {
+                    radius,
+                    angular_velocity: w,
+                    travel: radius * w * t,
+                    cleat: Some(&cleat),
+                };
+                for i in -400..=400 {
+                    let x = 2.5e-4 * f64::from(i);
+                    let z = drum.height(x);
+                    if full.local([x, z], t).1 > 1e-4 {
+                        on_cleat += 1;
+                    }
+                    worst = worst.max(full.clearance([x, z], t).abs());
+                    let (a, b) = (drum.surface_velocity(x, z), full.surface_velocity([x, z]));
+                    assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
+                }
+            }
+            // The cleat was under the samples at three of the times (0.25 mm apart), and every
+            // point lies on the surface to well below a micrometre.
+            assert!(on_cleat > 150, "{shape:?}: {on_cleat}");
+            assert!(worst < 1e-7, "{shape:?}: {worst} m off the surface");
+        }
+        let bare = DrumRoad {
+            radius,
+            angular_velocity: 0.0,
+            travel: 0.0,
+            cleat: None,
+        };
+        let x = 0.1_f64;
+        assert!((bare.height(x) - ((radius * radius - x * x).sqrt() - radius)).abs() < 1e-15);
+        assert_eq!(bare.max_height(), 0.0);
+    }
+}

@@ -11,7 +11,7 @@
 use ringtire_host_sim::full::{CleatShape, FullModel, FullParams, ModelOptions, Surface};
 use ringtire_host_sim::reduced_host::{self, params_from_tire};
 use ringtire_host_sim::rigs::cleat::{self, CleatRun};
-use ringtire_host_sim::rigs::compare::REFERENCE_SEGMENTS;
+use ringtire_host_sim::rigs::compare::{self, REFERENCE_SEGMENTS};
 use ringtire_host_sim::rigs::reduced::{self, ReducedSetup};
 use ringtire_host_sim::tire_file::TireFile;
 
@@ -167,6 +167,64 @@ fn a_long_bump_drives_the_fore_aft_mode_as_in_the_full_model() {
             assert!(
                 rel[k].abs() < 0.05,
                 "{kmh} km/h: Fx excursions {red:?} against {full:?} ({rel:?})"
+            );
+        }
+    }
+}
+
+/// The cleat rig on a drum: the spindle stands at the top of a 1.25 m drum (2.5 m across, a
+/// common test drum) that turns with the 10 mm semicircular cleat on it. The reduced model
+/// sees the drum as a height over x with the surface's velocity ([`reduced_host::DrumRoad`]),
+/// the full model in the drum's polar coordinates with its own ray search, so the two rigs
+/// share only the tire file. At 30 and 45 km/h the NRMSE (10 %) and spectral-peak
+/// (3 Hz) targets must hold on the drum as on the flat road, and the steady rolling under the
+/// standing spindle must carry the preload at the belt's rolling radius in both.
+#[test]
+fn on_a_drum_the_reduced_model_follows_the_full_model() {
+    let tire = TireFile::load_or_default(None).unwrap();
+    let drum = Surface::Drum {
+        radius: 1.25,
+        angular_velocity: 0.0,
+    };
+    let p = FullParams::from_tire(&tire, REFERENCE_SEGMENTS).unwrap();
+    let mut m = FullModel::new(p, ModelOptions::default()).unwrap();
+    let prep = cleat::prepare(&mut m, drum, 4450.0).unwrap();
+    let tp = params_from_tire(&tire).unwrap();
+    let model = reduced_host::build(
+        &tp,
+        10_000.0,
+        ringtire::reduced::DEFAULT_N,
+        ringtire::reduced::DEFAULT_M,
+    )
+    .unwrap();
+    let mut su = ReducedSetup::new(tire.clone(), model).unwrap();
+    for kmh in [30.0, 45.0] {
+        let full = cleat::run_speed(&mut m, &prep, drum, &CLEAT, kmh / 3.6).unwrap();
+        let red = reduced::cleat_run_on(&mut su, drum, 4450.0, &CLEAT, kmh / 3.6).unwrap();
+        let a = compare::cleat_agreement(&full, &red);
+        println!(
+            "{kmh} km/h on the drum: NRMSE Fz {:.1} %, Fx {:.1} %, peaks within {:.1} Hz; excursions reduced {:.0?} N, full {:.0?} N; steady Fz {:.0} / {:.0} N, rolling radius {:.1} / {:.1} mm",
+            100.0 * a.nrmse_fz,
+            100.0 * a.nrmse_fx,
+            a.peak_hz,
+            a.excursions_reduced,
+            a.excursions_full,
+            red.steady[1],
+            full.steady[1],
+            1e3 * red.rolling_radius,
+            1e3 * full.rolling_radius,
+        );
+        assert!(
+            a.nrmse_fz <= 0.10 && a.nrmse_fx <= 0.10,
+            "{kmh} km/h: {a:?}"
+        );
+        assert!(a.peak_hz <= 3.0, "{kmh} km/h: {a:?}");
+        for r in [&red, &full] {
+            assert!((r.steady[1] / 4450.0 - 1.0).abs() < 0.02, "{:?}", r.steady);
+            assert!(
+                (r.rolling_radius - tp.belt_radius).abs() < 1e-3,
+                "{}",
+                r.rolling_radius
             );
         }
     }

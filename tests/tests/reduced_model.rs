@@ -487,3 +487,108 @@ fn load_deflection_follows_the_full_model() {
     }
     assert_eq!(checked, 13);
 }
+
+/// A road whose surface runs at `speed` toward −x (a belt rig, or a drum of infinite radius)
+/// under a standing spindle, carrying `profile` with it: the profile is moved to start at
+/// `start − speed·t` before each step.
+struct Treadmill<'a> {
+    profile: ringtire::reduced::SampledRoad<'a, f64>,
+    speed: f64,
+}
+
+impl RoadProfile<f64> for Treadmill<'_> {
+    fn height(&self, x: f64) -> f64 {
+        self.profile.height(x)
+    }
+    fn flat_over(&self, x0: f64, x1: f64) -> bool {
+        self.profile.flat_over(x0, x1)
+    }
+    fn max_height(&self) -> f64 {
+        self.profile.max_height()
+    }
+    fn surface_velocity(&self, _x: f64, _z: f64) -> [f64; 2] {
+        [-self.speed, 0.0]
+    }
+}
+
+/// Only the motion of the spindle relative to the road's surface matters: the tire rolling at
+/// 30 km/h over a standing road and a 10 mm semicircular cleat on it, and the tire on a
+/// standing spindle over a surface that carries the same cleat back at 30 km/h, must give the
+/// same forces, moment and rolling radius at every step (the two differ only in rounding: the
+/// road's velocity is subtracted from the belt's instead of the spindle's added). Through the
+/// start, the steady rolling and the cleat's passage, with friction and sliding.
+#[test]
+fn a_moving_road_under_a_standing_spindle_rolls_as_the_spindle_over_the_road() {
+    let (p, r0) = params();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let (v, z, dt) = (30.0 / 3.6, r0 - 0.0145, 1e-4);
+    // The cleat's centre 5 m ahead of the spindle at the start: it passes at 0.6 s.
+    let (dx, radius, ahead) = (2.5e-4, 0.01, 5.0);
+    let heights: Vec<f64> = (0..=80)
+        .map(|i| {
+            let x = -radius + dx * f64::from(i);
+            (radius * radius - x * x).max(0.0).sqrt()
+        })
+        .collect();
+    let standing = ringtire::reduced::SampledRoad::new(ahead - radius, dx, &heights).unwrap();
+    let mut belt = Treadmill {
+        profile: standing,
+        speed: v,
+    };
+    let (mut moving_spindle, mut moving_road) = (State::<f64, N, M>::rest(), State::rest());
+    let (mut dz, mut dx_, mut dm, mut dr) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut fz_max, mut fz_min, mut sliding) = (0.0f64, f64::INFINITY, 0);
+    for i in 0..7_000u32 {
+        let t = f64::from(i) * dt;
+        let spin = if i == 0 {
+            Spin::Speed(v / p.belt_radius)
+        } else {
+            Spin::Torque(0.0)
+        };
+        let a = step(
+            &c,
+            &mut moving_spindle,
+            &Input {
+                spindle_position: [v * t, z],
+                spindle_velocity: [v, 0.0],
+                spin,
+                friction: 1.0,
+                road: &standing,
+            },
+        );
+        belt.profile.set_start(ahead - radius - v * t);
+        let b = step(
+            &c,
+            &mut moving_road,
+            &Input {
+                spindle_position: [0.0, z],
+                spindle_velocity: [0.0, 0.0],
+                spin,
+                friction: 1.0,
+                road: &belt,
+            },
+        );
+        assert_eq!(a.flags, b.flags, "step {i}");
+        dz = dz.max((a.fz - b.fz).abs());
+        dx_ = dx_.max((a.fx - b.fx).abs());
+        dm = dm.max((a.my - b.my).abs());
+        dr = dr.max((a.rolling_radius - b.rolling_radius).abs());
+        if i >= 5_000 {
+            (fz_max, fz_min) = (fz_max.max(a.fz), fz_min.min(a.fz));
+        }
+        sliding += u32::from(a.flags.has(Flags::SLIDING));
+    }
+    println!(
+        "Fz {fz_min:.0}..{fz_max:.0} N over the cleat; {sliding} steps sliding; largest differences: Fz {dz:.2e} N, Fx {dx_:.2e} N, My {dm:.2e} N m, rolling radius {dr:.2e} m"
+    );
+    // The cleat passed, and some elements slid.
+    assert!(fz_max - fz_min > 1_000.0, "Fz {fz_min}..{fz_max}");
+    assert!(sliding > 0);
+    // Measured: 1.6e-11 N, 1.3e-11 N, 2.6e-12 N m and 2.8e-16 m.
+    assert!(
+        dz < 1e-6 && dx_ < 1e-6,
+        "Fz differs by {dz} N, Fx by {dx_} N"
+    );
+    assert!(dm < 1e-7, "My differs by {dm} N m");
+    assert!(dr < 1e-12, "rolling radius differs by {dr} m");
+}

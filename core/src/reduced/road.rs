@@ -14,6 +14,13 @@ pub trait RoadProfile<T: Float> {
     }
     /// The highest point of the surface, m.
     fn max_height(&self) -> T;
+    /// Velocity `(ẋ, ż)` of the road's surface material at the point `(x, z)` on it, m/s, in
+    /// the same frame as the spindle's: a drum whose top runs toward −x under a standing
+    /// spindle, or a belt rig. The contact takes the tread's slip and compression rate relative
+    /// to it. The default answers zero (a road that stands still).
+    fn surface_velocity(&self, _x: T, _z: T) -> [T; 2] {
+        [T::ZERO; 2]
+    }
 }
 
 /// The plane z = 0.

@@ -62,7 +62,8 @@ pub struct Input<'a, T: Float, R: RoadProfile<T> + ?Sized> {
     pub spin: Spin<T>,
     /// Static friction coefficient of the road.
     pub friction: T,
-    /// The road under the tire.
+    /// The road under the tire: its surface and the surface's velocity (a drum's or a belt
+    /// rig's; zero for a road that stands still).
     pub road: &'a R,
 }
 
@@ -104,7 +105,9 @@ pub struct Output<T> {
     /// Contact length, m: the belt arc of the rays that reach the road, over the elements in
     /// contact (each element's arc split evenly among its [`SUB_RAYS`] rays).
     pub contact_length: T,
-    /// Effective rolling radius `ẋ/ω`, m (0 with [`Flags::NO_ROLLING_RADIUS`]).
+    /// Effective rolling radius `(ẋ − ẋ_road)/ω`, m: the spindle's speed over the road's
+    /// surface under it ([`RoadProfile::surface_velocity`]) over the spin (0 with
+    /// [`Flags::NO_ROLLING_RADIUS`]).
     pub rolling_radius: T,
     /// Wheel spin rate after the step, rad/s.
     pub spin: T,
@@ -238,6 +241,8 @@ fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
 struct Geometry<T> {
     /// Radius of the belt point, `R + w`, m.
     rw: T,
+    /// Position of the belt point along the road, m (ISO 8855 x).
+    px: T,
     /// Height of the belt point, m (ISO 8855 z).
     pz: T,
     /// Belt slope `s = w' − v`, m.
@@ -392,7 +397,12 @@ fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
     }
 }
 
-fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_, T, R>) -> bool {
+/// The height of the road under the spindle if the inputs are sane, `None` otherwise.
+fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(
+    c: &T,
+    r: T,
+    input: &Input<'_, T, R>,
+) -> Option<T> {
     let vmax = *c;
     let p = input.spindle_position;
     let v = input.spindle_velocity;
@@ -405,7 +415,7 @@ fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_,
         && v[1].is_finite()
         && input.friction.is_finite();
     if !(fin && spin_ok) {
-        return false;
+        return None;
     }
     let two = T::from_f64(2.0);
     let ground = input.road.height(p[0]);
@@ -416,12 +426,14 @@ fn input_ok<T: Float, R: RoadProfile<T> + ?Sized>(c: &T, r: T, input: &Input<'_,
         Spin::Torque(t) => t.abs() <= T::from_f64(1.0e5),
     };
     // The spindle must lie between half the belt radius and four belt radii above the road.
-    fin && speed_ok
+    let ok = fin
+        && speed_ok
         && spin_range
         && h > r * T::from_f64(0.5)
         && h < r * T::from_f64(4.0)
         && input.friction >= T::ZERO
-        && input.friction <= T::from_f64(5.0)
+        && input.friction <= T::from_f64(5.0);
+    ok.then_some(ground)
 }
 
 /// Advances the state by one step and returns the spindle forces.
@@ -436,14 +448,14 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     s: &mut State<T, N, M>,
     input: &Input<'_, T, R>,
 ) -> Output<T> {
-    if !input_ok(&c.max_speed, c.r, input) {
+    let Some(ground) = input_ok(&c.max_speed, c.r, input) else {
         s.primed = false;
         return Output {
             flags: Flags(Flags::BAD_INPUT),
             spin: s.spin,
             ..Output::default()
         };
-    }
+    };
     let mut flags = 0u8;
     let dt = c.dt;
     let pc = input.spindle_position;
@@ -704,6 +716,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         if let (Some(g), Some(re), Some(fl)) = (geo.get_mut(j), reach.get_mut(j), flat.get_mut(j)) {
             *g = Geometry {
                 rw,
+                px: p[0],
                 pz: p[1],
                 slope,
                 nrm,
@@ -865,7 +878,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             s.shear[j] = T::ZERO;
             continue;
         }
-        let Geometry { rw, slope, nrm, .. } = geo[j];
+        let Geometry {
+            rw,
+            px,
+            pz,
+            slope,
+            nrm,
+        } = geo[j];
         let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
         let tan = [-nrm[1], nrm[0]];
@@ -877,9 +896,15 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // at Ω·R·√(1 − ψ²), ψ = s/R.
         let vr = wd + omega_b * slope;
         let vt = vd + omega_b * r + carried[j];
+        // Relative to the road's surface where the element's ray meets it: its mean
+        // compression along the belt normal from the belt point (zero on a road that stands
+        // still, which leaves these sums' bits as they are: x − 0 is x).
+        let road_vel = input
+            .road
+            .surface_velocity(px + dist * nrm[0], pz + dist * nrm[1]);
         let vel = [
-            vc[0] + vr * er[0] + vt * et[0],
-            vc[1] + vr * er[1] + vt * et[1],
+            vc[0] + vr * er[0] + vt * et[0] - road_vel[0],
+            vc[1] + vr * er[1] + vt * et[1] - road_vel[1],
         ];
         let delta = c.tread - dist;
         let delta_rate = vel[0] * nrm[0] + vel[1] * nrm[1];
@@ -1043,8 +1068,10 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         flags |= Flags::STATE_RESET;
     }
     let eps = T::from_f64(1e-3);
+    // The spindle's speed over the road's surface under it.
+    let ground_speed = vc[0] - input.road.surface_velocity(pc[0], ground)[0];
     let rolling_radius = if spin_next.abs() > eps {
-        vc[0] / spin_next
+        ground_speed / spin_next
     } else {
         flags |= Flags::NO_ROLLING_RADIUS;
         T::ZERO

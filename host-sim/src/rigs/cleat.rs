@@ -402,6 +402,35 @@ pub fn shape(args: &CleatArgs) -> Result<CleatShape> {
     })
 }
 
+/// The road from `--drum-radius`: a drum of that radius (at rest; the rig sets it turning), or
+/// the flat road without it.
+///
+/// # Errors
+/// A radius that is not a length above 0.5 m.
+pub fn surface(drum_radius: Option<&str>) -> Result<Surface> {
+    let Some(t) = drum_radius else {
+        return Ok(Surface::Flat);
+    };
+    let r =
+        units::parse_or_si(t, Dimension::Length).map_err(|e| Error::option("--drum-radius", e))?;
+    if !(r.is_finite() && r > 0.5) {
+        return Err(Error::option("--drum-radius", "must be > 0.5 m"));
+    }
+    Ok(Surface::Drum {
+        radius: r,
+        angular_velocity: 0.0,
+    })
+}
+
+/// The road in words: "flat road" or "drum of radius R m".
+#[must_use]
+pub fn surface_text(surface: Surface) -> String {
+    match surface {
+        Surface::Flat => "flat road".to_owned(),
+        Surface::Drum { radius, .. } => format!("drum of radius {radius} m"),
+    }
+}
+
 /// Runs `ringtire cleat`.
 ///
 /// # Errors
@@ -436,38 +465,25 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         .as_deref()
         .map(|t| parse_range("--orbit", t, 2))
         .transpose()?;
-    let surface = match &args.drum_radius {
-        Some(t) => {
-            let r = units::parse_or_si(t, Dimension::Length)
-                .map_err(|e| Error::option("--drum-radius", e))?;
-            if !(r.is_finite() && r > 0.5) {
-                return Err(Error::option("--drum-radius", "must be > 0.5 m"));
-            }
-            Surface::Drum {
-                radius: r,
-                angular_velocity: 0.0,
-            }
-        }
-        None => Surface::Flat,
-    };
+    let surface = surface(args.drum_radius.as_deref())?;
     let shape = shape(args)?;
     let (tire_name, runs, header) = if args.rig.model == crate::cli::ModelArg::Reduced {
-        if surface != Surface::Flat {
-            return Err(Error::option(
-                "--drum-radius",
-                "the reduced model runs on a flat road",
-            ));
-        }
         let mut su = super::reduced::setup(&args.rig)?;
         let (n, m) = su.model.size();
         out.human(&format!(
-            "cleat rig, {} ({}): reduced model, N = {n}, M = {m}, {} Hz; {:?} cleat, flat road, spindle at the height of {:.0} N, wheel free",
-            su.tire.name, su.tire.file, args.rig.rate_hz, shape, args.preload
+            "cleat rig, {} ({}): reduced model, N = {n}, M = {m}, {} Hz; {:?} cleat, {}, spindle at the height of {:.0} N, wheel free",
+            su.tire.name,
+            su.tire.file,
+            args.rig.rate_hz,
+            shape,
+            surface_text(surface),
+            args.preload
         ));
         let mut runs = Vec::new();
         for &v in &speeds {
-            runs.push(super::reduced::cleat_run(
+            runs.push(super::reduced::cleat_run_on(
                 &mut su,
+                surface,
                 args.preload,
                 &shape,
                 v / 3.6,
@@ -488,7 +504,7 @@ pub fn run(args: &CleatArgs) -> Result<()> {
             model.params.segments,
             model.dt() * 1e6,
             shape,
-            match surface { Surface::Flat => "flat road".to_owned(), Surface::Drum { radius, .. } => format!("drum of radius {radius} m") },
+            surface_text(surface),
             args.preload
         ));
         let prep = prepare(model, surface, args.preload)?;
@@ -582,6 +598,11 @@ pub fn run(args: &CleatArgs) -> Result<()> {
     let mut doc = header;
     if let Some(o) = doc.as_object_mut() {
         o.insert("tire".into(), json!(tire_name));
+        let drum_radius = match surface {
+            Surface::Drum { radius, .. } => Some(radius),
+            Surface::Flat => None,
+        };
+        o.insert("drum_radius_m".into(), json!(drum_radius));
         o.insert("runs".into(), json!(js));
     }
     out.json(&doc);

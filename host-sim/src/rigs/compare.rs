@@ -245,6 +245,8 @@ pub struct FullReference<'a> {
     pub envelop: &'a [envelop::Envelopment],
     /// Cleat runs (10 mm semicircle, 4450 N), one per speed.
     pub cleat: &'a [CleatRun],
+    /// The road of the cleat runs: flat or a drum.
+    pub surface: Surface,
 }
 
 /// The full model's runs of the three rigs, owned: [`full_runs`].
@@ -259,6 +261,8 @@ pub struct FullRuns {
     pub envelop: Vec<envelop::Envelopment>,
     /// Cleat runs, one per speed.
     pub cleat: Vec<CleatRun>,
+    /// The road of the cleat runs: flat or a drum.
+    pub surface: Surface,
 }
 
 impl FullRuns {
@@ -269,14 +273,16 @@ impl FullRuns {
             at_preload: &self.at_preload,
             envelop: &self.envelop,
             cleat: &self.cleat,
+            surface: self.surface,
         }
     }
 }
 
 /// Runs the full model of `tire` at `segments` belt segments on the compare's rigs: static at
-/// 4450 N, envelopment of the 14 mm square cleat at [`PRELOADS`], and the 10 mm semicircular
-/// cleat at 4450 N at each speed (km/h). The cleat runs go on a second thread beside the other
-/// two. `step` is called after each of the three parts.
+/// 4450 N, envelopment of the 14 mm square cleat at [`PRELOADS`] (both on a flat road), and the
+/// 10 mm semicircular cleat at 4450 N at each speed (km/h) on `surface` (a flat road or a
+/// drum). The cleat runs go on a second thread beside the other two. `step` is called after
+/// each of the three parts.
 ///
 /// # Errors
 /// Setup errors of the full model, an impossible preload, divergence.
@@ -284,6 +290,7 @@ pub fn full_runs(
     tire: &TireFile,
     segments: usize,
     speeds_kmh: &[f64],
+    surface: Surface,
     mut step: impl FnMut(),
 ) -> Result<FullRuns> {
     let fp = FullParams::from_tire(tire, segments)?;
@@ -291,10 +298,10 @@ pub fn full_runs(
     let mut for_cleat = FullModel::new(fp, ModelOptions::default())?;
     let dt = full.dt();
     let cleat_runs = |m: &mut FullModel| -> Result<Vec<CleatRun>> {
-        let prep = cleat::prepare(m, Surface::Flat, 4450.0)?;
+        let prep = cleat::prepare(m, surface, 4450.0)?;
         speeds_kmh
             .iter()
-            .map(|&v| cleat::run_speed(m, &prep, Surface::Flat, &CLEAT, v / 3.6))
+            .map(|&v| cleat::run_speed(m, &prep, surface, &CLEAT, v / 3.6))
             .collect()
     };
     let mut static_and_envelop = |step: &mut dyn FnMut()| -> Result<_> {
@@ -323,6 +330,7 @@ pub fn full_runs(
         at_preload,
         envelop,
         cleat: cleat?,
+        surface,
     })
 }
 
@@ -398,7 +406,7 @@ pub fn size_agreement(
     let cleat_runs = full
         .cleat
         .iter()
-        .map(|f| red::cleat_run(&mut su, 4450.0, &CLEAT, f.speed))
+        .map(|f| red::cleat_run_on(&mut su, full.surface, 4450.0, &CLEAT, f.speed))
         .collect::<Result<Vec<_>>>()?;
     let cleat = full
         .cleat
@@ -457,14 +465,16 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let sizes = parse_sizes(&args.sizes)?;
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
     let pb = super::progress(3, "full model");
-    let runs = full_runs(&tire, args.segments, &args.speeds, || pb.inc(1))?;
+    let surface = cleat::surface(args.drum_radius.as_deref())?;
+    let runs = full_runs(&tire, args.segments, &args.speeds, surface, || pb.inc(1))?;
     pb.finish_and_clear();
     out.human(&format!(
-        "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at 10 kHz",
+        "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at 10 kHz; cleat runs on a {}",
         tire.name,
         tire.file,
         runs.segments,
-        runs.dt * 1e6
+        runs.dt * 1e6,
+        cleat::surface_text(surface)
     ));
     let reference = runs.reference();
     let fs = &runs.at_preload;
@@ -524,7 +534,11 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     } else {
         out.human("per speed, with the four force excursions: --sizes N:M (one size), or --json");
     }
-    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "sizes": js}));
+    let drum_radius = match surface {
+        Surface::Drum { radius, .. } => Some(radius),
+        Surface::Flat => None,
+    };
+    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "drum_radius_m": drum_radius, "sizes": js}));
     Ok(())
 }
 

@@ -2,15 +2,17 @@
 //! of the reduced model, with the same outputs.
 //!
 //! Quasistatic states use the reduced model's settling coefficients (all modes at 50 % of
-//! critical damping), as the full model uses relaxation damping. Flat road only.
+//! critical damping), as the full model uses relaxation damping. The static and envelopment
+//! rigs run on a flat road, the cleat rig on a flat road or a drum ([`DrumRoad`]), as the full
+//! model's do.
 
 use super::cleat::{self, CleatRun};
 use super::envelop::Envelopment;
 use super::static_rig::{AtPreload, StaticPoint};
 use crate::cli::RigCommon;
 use crate::error::{Error, Result};
-use crate::full::{Cleat, CleatShape};
-use crate::reduced_host::{self, ReducedModel};
+use crate::full::{Cleat, CleatShape, Surface};
+use crate::reduced_host::{self, DrumRoad, ReducedModel};
 use crate::tire_file::TireFile;
 use ringtire::reduced::{FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin};
 
@@ -64,6 +66,19 @@ pub fn at_deflection(model: &mut dyn ReducedModel, r0: f64, d: f64, friction: f6
     reduced_host::settle_at(model, &FlatRoad, [0.0, r0 - d], friction)
 }
 
+/// The standing road of a surface, without cleat: the plane, or the drum at rest.
+fn base_road(surface: Surface) -> Box<dyn RoadProfile<f64>> {
+    match surface {
+        Surface::Flat => Box::new(FlatRoad),
+        Surface::Drum { radius, .. } => Box::new(DrumRoad {
+            radius,
+            angular_velocity: 0.0,
+            travel: 0.0,
+            cleat: None,
+        }),
+    }
+}
+
 /// Load-deflection sweep.
 ///
 /// # Errors
@@ -99,12 +114,26 @@ pub fn sweep(su: &mut ReducedSetup, step: f64, max_load: f64) -> Result<Vec<Stat
 /// # Errors
 /// An impossible preload.
 pub fn preload(su: &mut ReducedSetup, preload: f64) -> Result<(f64, Output<f64>)> {
+    preload_on(su, Surface::Flat, preload)
+}
+
+/// As [`preload`], on `surface` (a drum at rest): the spindle at `R0 − deflection` above the
+/// drum's top.
+///
+/// # Errors
+/// An impossible preload.
+pub fn preload_on(
+    su: &mut ReducedSetup,
+    surface: Surface,
+    preload: f64,
+) -> Result<(f64, Output<f64>)> {
     su.model.reset();
     let (r0, dmax, mu) = (su.r0, su.max_deflection, su.friction);
     let model = su.model.as_mut();
+    let road = base_road(surface);
     let mut out = Output::default();
     let (d, _) = super::settle::search_deflection(preload, dmax, |d| {
-        out = at_deflection(model, r0, d, mu);
+        out = reduced_host::settle_at(model, road.as_ref(), [0.0, r0 - d], mu);
         Ok(out.fz)
     })?;
     Ok((d, out))
@@ -226,11 +255,38 @@ pub fn cleat_run(
     shape: &CleatShape,
     speed: f64,
 ) -> Result<CleatRun> {
+    cleat_run_on(su, Surface::Flat, preload_n, shape, speed)
+}
+
+/// As [`cleat_run`], on `surface`. On a drum the spindle stands at the drum's top and the drum
+/// turns at `speed / Rd` with the cleat on it, which starts [`cleat::LEAD`] of the drum's
+/// circumference ahead of the top, as in the full model's rig ([`cleat::run_speed`]).
+///
+/// # Errors
+/// An impossible preload or a bad cleat.
+pub fn cleat_run_on(
+    su: &mut ReducedSetup,
+    surface: Surface,
+    preload_n: f64,
+    shape: &CleatShape,
+    speed: f64,
+) -> Result<CleatRun> {
     const SETTLE: f64 = 0.1;
-    let (d, _) = preload(su, preload_n)?;
+    let (d, _) = preload_on(su, surface, preload_n)?;
     let cleat_pos = speed * cleat::LEAD;
     let cleat = Cleat::new(shape, cleat_pos)?;
-    let road = cleat_road(&cleat)?;
+    let flat_road = cleat_road(&cleat)?;
+    let drum = match surface {
+        Surface::Flat => None,
+        Surface::Drum { radius, .. } => Some(DrumRoad {
+            radius,
+            angular_velocity: speed / radius,
+            travel: 0.0,
+            cleat: Some(&cleat),
+        }),
+    };
+    // The spindle's velocity: forward over the road, or standing over the drum.
+    let vs = if drum.is_some() { 0.0 } else { speed };
     let model = su.model.as_mut();
     let dt = model.dt();
     let steps = ((cleat::LEAD + cleat::AFTER) / dt).round() as usize;
@@ -240,17 +296,23 @@ pub fn cleat_run(
     let settle_steps = (SETTLE / dt).round() as usize;
     let mut samples = Vec::with_capacity(steps / every + 1);
     let (mut sx, mut sz, mut sw, mut cnt) = (0.0, 0.0, 0.0, 0usize);
-    model.start_rolling(speed / re, [speed, 0.0]);
+    model.start_rolling(speed / re, [vs, 0.0]);
     for i in 0..steps {
         model.set_settling(i < settle_steps);
         let t = i as f64 * dt;
+        // How far the spindle has moved over the road's surface.
         let xs = speed * t;
+        let drum_now = drum.map(|d| DrumRoad { travel: xs, ..d });
+        let road: &dyn RoadProfile<f64> = match &drum_now {
+            Some(d) => d,
+            None => &flat_road,
+        };
         let out = model.step(&Input {
-            spindle_position: [xs, z],
-            spindle_velocity: [speed, 0.0],
+            spindle_position: [vs * t, z],
+            spindle_velocity: [vs, 0.0],
             spin: Spin::Torque(0.0),
             friction: su.friction,
-            road: &road as &dyn RoadProfile<f64>,
+            road,
         });
         let tr = t + dt - cleat::LEAD;
         if (-0.2..-0.1).contains(&tr) {

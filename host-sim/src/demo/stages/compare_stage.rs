@@ -31,7 +31,13 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
         "compare: full model at {} segments",
         compare::REFERENCE_SEGMENTS
     ));
-    let runs = compare::full_runs(&tire, compare::REFERENCE_SEGMENTS, &judged, || pb.inc(1))?;
+    let runs = compare::full_runs(
+        &tire,
+        compare::REFERENCE_SEGMENTS,
+        &judged,
+        crate::full::Surface::Flat,
+        || pb.inc(1),
+    )?;
     let reference = runs.reference();
     let mut all = Vec::new();
     for &(n, m) in &cfg.sizes {
