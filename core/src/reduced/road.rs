@@ -18,6 +18,7 @@ pub trait RoadProfile<T: Float> {
     /// the same frame as the spindle's: a drum whose top runs toward −x under a standing
     /// spindle, or a belt rig. The contact takes the tread's slip and compression rate relative
     /// to it. The default answers zero (a road that stands still).
+    #[inline]
     fn surface_velocity(&self, _x: T, _z: T) -> [T; 2] {
         [T::ZERO; 2]
     }

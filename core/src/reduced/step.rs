@@ -241,8 +241,6 @@ fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
 struct Geometry<T> {
     /// Radius of the belt point, `R + w`, m.
     rw: T,
-    /// Position of the belt point along the road, m (ISO 8855 x).
-    px: T,
     /// Height of the belt point, m (ISO 8855 z).
     pz: T,
     /// Belt slope `s = w' − v`, m.
@@ -716,7 +714,6 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         if let (Some(g), Some(re), Some(fl)) = (geo.get_mut(j), reach.get_mut(j), flat.get_mut(j)) {
             *g = Geometry {
                 rw,
-                px: p[0],
                 pz: p[1],
                 slope,
                 nrm,
@@ -878,13 +875,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             s.shear[j] = T::ZERO;
             continue;
         }
-        let Geometry {
-            rw,
-            px,
-            pz,
-            slope,
-            nrm,
-        } = geo[j];
+        let Geometry { rw, pz, slope, nrm } = geo[j];
         let er = rotated(c.er[j]);
         let et = [er[1], -er[0]];
         let tan = [-nrm[1], nrm[0]];
@@ -898,7 +889,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let vt = vd + omega_b * r + carried[j];
         // Relative to the road's surface where the element's ray meets it: its mean
         // compression along the belt normal from the belt point (zero on a road that stands
-        // still, which leaves these sums' bits as they are: x − 0 is x).
+        // still, which leaves these sums' bits as they are: x − 0 is x; the point is then not
+        // computed).
+        let px = pc[0] + rw * er[0] + vj[j] * et[0];
         let road_vel = input
             .road
             .surface_velocity(px + dist * nrm[0], pz + dist * nrm[1]);
