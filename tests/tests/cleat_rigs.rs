@@ -32,7 +32,8 @@ fn reduced_run(tire: &TireFile, kmh: f64) -> CleatRun {
     reduced_run_over(tire, &CLEAT, kmh)
 }
 
-fn reduced_run_over(tire: &TireFile, shape: &CleatShape, kmh: f64) -> CleatRun {
+/// The reduced model of `tire` at the default size and 10 kHz, on its rigs.
+fn reduced_setup(tire: &TireFile) -> ReducedSetup {
     let p = params_from_tire(tire).unwrap();
     let model = reduced_host::build(
         &p,
@@ -41,8 +42,11 @@ fn reduced_run_over(tire: &TireFile, shape: &CleatShape, kmh: f64) -> CleatRun {
         ringtire::reduced::DEFAULT_M,
     )
     .unwrap();
-    let mut su = ReducedSetup::new(tire.clone(), model).unwrap();
-    reduced::cleat_run(&mut su, 4450.0, shape, kmh / 3.6).unwrap()
+    ReducedSetup::new(tire.clone(), model).unwrap()
+}
+
+fn reduced_run_over(tire: &TireFile, shape: &CleatShape, kmh: f64) -> CleatRun {
+    reduced::cleat_run(&mut reduced_setup(tire), 4450.0, shape, kmh / 3.6).unwrap()
 }
 
 /// The four force excursions from the steady level: Fz above and below, Fx above and below, N.
@@ -189,15 +193,8 @@ fn on_a_drum_the_reduced_model_follows_the_full_model() {
     let p = FullParams::from_tire(&tire, REFERENCE_SEGMENTS).unwrap();
     let mut m = FullModel::new(p, ModelOptions::default()).unwrap();
     let prep = cleat::prepare(&mut m, drum, 4450.0).unwrap();
-    let tp = params_from_tire(&tire).unwrap();
-    let model = reduced_host::build(
-        &tp,
-        10_000.0,
-        ringtire::reduced::DEFAULT_N,
-        ringtire::reduced::DEFAULT_M,
-    )
-    .unwrap();
-    let mut su = ReducedSetup::new(tire.clone(), model).unwrap();
+    let belt_radius = params_from_tire(&tire).unwrap().belt_radius;
+    let mut su = reduced_setup(&tire);
     for kmh in [30.0, 45.0] {
         let full = cleat::run_speed(&mut m, &prep, drum, &CLEAT, kmh / 3.6).unwrap();
         let red = reduced::cleat_run_on(&mut su, drum, 4450.0, &CLEAT, kmh / 3.6).unwrap();
@@ -222,7 +219,7 @@ fn on_a_drum_the_reduced_model_follows_the_full_model() {
         for r in [&red, &full] {
             assert!((r.steady[1] / 4450.0 - 1.0).abs() < 0.02, "{:?}", r.steady);
             assert!(
-                (r.rolling_radius - tp.belt_radius).abs() < 1e-3,
+                (r.rolling_radius - belt_radius).abs() < 1e-3,
                 "{}",
                 r.rolling_radius
             );
