@@ -214,6 +214,17 @@ pub enum Surface {
     },
 }
 
+impl Surface {
+    /// The drum's radius, m, or `None` on the flat road.
+    #[must_use]
+    pub const fn drum_radius(self) -> Option<f64> {
+        match self {
+            Self::Drum { radius, .. } => Some(radius),
+            Self::Flat => None,
+        }
+    }
+}
+
 /// Where a ray from a tread element's base meets the road.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {

@@ -598,11 +598,7 @@ pub fn run(args: &CleatArgs) -> Result<()> {
     let mut doc = header;
     if let Some(o) = doc.as_object_mut() {
         o.insert("tire".into(), json!(tire_name));
-        let drum_radius = match surface {
-            Surface::Drum { radius, .. } => Some(radius),
-            Surface::Flat => None,
-        };
-        o.insert("drum_radius_m".into(), json!(drum_radius));
+        o.insert("drum_radius_m".into(), json!(surface.drum_radius()));
         o.insert("runs".into(), json!(js));
     }
     out.json(&doc);

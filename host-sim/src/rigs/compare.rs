@@ -534,11 +534,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     } else {
         out.human("per speed, with the four force excursions: --sizes N:M (one size), or --json");
     }
-    let drum_radius = match surface {
-        Surface::Drum { radius, .. } => Some(radius),
-        Surface::Flat => None,
-    };
-    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "drum_radius_m": drum_radius, "sizes": js}));
+    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "drum_radius_m": surface.drum_radius(), "sizes": js}));
     Ok(())
 }
 
