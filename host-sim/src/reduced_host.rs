@@ -199,8 +199,8 @@ pub fn flat() -> &'static dyn RoadProfile<f64> {
 /// The cleat raises the surface along the drum's radius by its profile height `p(s)` at the
 /// drum's material coordinate `s = Rd·φ + travel` (`φ` from the top, toward +x, as in
 /// [`crate::full::Road::local`]; `travel` is how far the surface has turned, `Rd·ω·t`). The
-/// surface point over `x` is found by a fixed-point iteration on `(Rd + p)·sin φ = x` and lies at
-/// `z = (Rd + p)·cos φ − Rd`. The surface moves as the drum turns: `(−ω·(z + Rd), ω·x)`.
+/// height over `x` is that of the highest surface point there (see [`DrumRoad::height`]). The
+/// surface moves as the drum turns: `(−ω·(z + Rd), ω·x)`.
 #[derive(Clone, Copy, Debug)]
 pub struct DrumRoad<'a> {
     /// Drum radius, m.
@@ -237,16 +237,17 @@ impl RoadProfile<f64> for DrumRoad<'_> {
             return -rd;
         }
         let base = (x / rd).asin();
+        let on_base = rd * base.cos() - rd;
         let top = self.max_height();
         let (Some(cleat), true) = (self.cleat, top > 0.0) else {
-            return rd * base.cos() - rd;
+            return on_base;
         };
         // The surface over x lies between the base circle's angle and the cleat top's.
         let high = (x / (rd + top)).asin();
         let (c0, c1) = cleat.extent();
         let s = |phi: f64| rd * phi + self.travel;
         if s(base.max(high)) < c0 || s(base.min(high)) > c1 {
-            return rd * base.cos() - rd;
+            return on_base;
         }
         // The highest surface point over x: the first angle from the cleat top's toward the
         // base circle's at which the surface reaches out to |x| (`g >= 0`), on a grid of
@@ -264,7 +265,7 @@ impl RoadProfile<f64> for DrumRoad<'_> {
             a = phi;
         }
         if !found {
-            return rd * base.cos() - rd;
+            return on_base;
         }
         for _ in 0..DRUM_BISECTIONS {
             let mid = 0.5 * (a + b);
