@@ -1,4 +1,8 @@
 //! The `ringtire` command line.
+//!
+//! The doc comments of the arguments are clap's `--help` text, which names each option's unit in
+//! brackets (`[m]`, `[Hz]`); rustdoc would read those as links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use ringtire::Formulation;

@@ -35,10 +35,10 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     }
 }
 
-/// Writes text; see [`write`].
+/// Writes text; see [`write()`].
 ///
 /// # Errors
-/// As [`write`].
+/// As [`write()`].
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
     write(path, text.as_bytes())
 }

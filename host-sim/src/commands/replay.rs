@@ -61,6 +61,8 @@ pub const FAULT_CRC_AT: u32 = 1000;
 pub const FAULT_GAP_AT: u32 = 2000;
 
 /// `ringtire replay check`.
+// The doc comments are clap's `--help` text, with each unit in brackets (`[Hz]`), not links.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, clap::Args)]
 pub struct ReplayCheckArgs {
     /// The inputs file the firmware replayed (`ringtire replay export`).

@@ -54,8 +54,8 @@ pub const TABLE2: [(&str, &str, u32, Bending, [f64; 4]); 5] = [
     ),
 ];
 
-/// Table 4 as printed: bundled tire file, belt tension TI [N], hoop tension [N], kR and kT
-/// [N/m³], and whether the printed hoop tension corresponds to the file's pressure (row 2's
+/// Table 4 as printed: bundled tire file, belt tension TI (N), hoop tension (N), kR and kT
+/// (N/m³), and whether the printed hoop tension corresponds to the file's pressure (row 2's
 /// does not; see `data/README.md`).
 pub const TABLE4: [(&str, f64, f64, f64, f64, bool); 3] = [
     (

@@ -255,9 +255,9 @@ impl CleatRun {
 }
 
 /// Half-width of the neighbourhood a resonance peak must stand out of, Hz.
-const PROMINENCE_HZ: f64 = 6.0;
+pub const PROMINENCE_HZ: f64 = 6.0;
 /// How far above the lower of its two neighbourhood minima a resonance peak must rise.
-const PROMINENCE_RATIO: f64 = 1.5;
+pub const PROMINENCE_RATIO: f64 = 1.5;
 
 /// A dominant peak of a cleat spectrum is at least this fraction of the largest peak between
 /// 15 and 150 Hz ([`CleatAnalysis::fz_peaks`], [`CleatAnalysis::fx_peaks`]).
