@@ -1,0 +1,419 @@
+//! Where the reduced model's weaker Fz ringing after a cleat comes from: the footprint's
+//! dynamic load under the loaded tire's vertical vibration.
+//!
+//! The tire stands (no rolling, friction off) under a preload on a flat road, its spindle
+//! held, then dipped by 0.3 mm over 3 ms (a raised cosine) and held again. Printed:
+//!
+//! 1. **Transfer functions** from the spindle's dip `z` (m, positive down) to the spindle Fz
+//!    and to the radial line load at the footprint's centre `q_c` (N/m, positive pressing the
+//!    road), both models, as the ratio of the Fourier transforms of their changes over the
+//!    0.5 s after the dip. For the full model (256 segments) `q_c` is the tread's radial
+//!    stiffness times the centre node's penetration; for the reduced model it is the radial
+//!    force on the centre element over its arc.
+//! 2. The same transfer functions of the full model **linearised** (its own force routine,
+//!    central differences, as `ringtire_host_sim::full::linear`) with the nodes in contact
+//!    held on vertical tread springs, `(K + K_c − ω²M)·u = ∂F/∂z_c·δz_c`, about two states:
+//!    its loaded equilibrium (the flattened footprint), and the unloaded circle at the same
+//!    spindle height with the same nodes on springs. Then the circle's stiffness with the
+//!    belt chain's axial term `Σ EA/l·t·tᵀ` taken at the loaded shape, over all segments and
+//!    over only the segments of the contact patch, and with the chain's tension term
+//!    `Σ (T/l)(I − t·tᵀ)` taken at the loaded shape.
+//! 3. The radial line load along the footprint at the loaded vertical mode's frequency, per
+//!    unit Fz, both models (by reciprocity, how strongly a road input at each point of the
+//!    footprint excites the mode that rings after a cleat).
+//!
+//! Run: `cargo run --release -p ringtire-host-sim --example footprint_response [PRELOAD_N]`.
+//! The README ("What is left of the excursions") quotes its output.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use nalgebra::{DMatrix, DVector};
+use ringtire::reduced::{
+    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
+};
+use ringtire_host_sim::full::{
+    Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, State as FullState, Surface,
+};
+use ringtire_host_sim::reduced_host::{self, params_from_tire};
+use ringtire_host_sim::rigs::{cleat, reduced};
+use ringtire_host_sim::tire_file::TireFile;
+use std::f64::consts::{PI, TAU};
+
+/// Depth and duration of the spindle's dip, m and s.
+const DEPTH: f64 = 3e-4;
+const DURATION: f64 = 3e-3;
+/// Recorded after the dip starts, s.
+const AFTER: f64 = 0.5;
+/// Full-model segments (the compare stage's reference).
+const SEGMENTS: usize = 256;
+/// Frequencies of the transfer functions, Hz.
+/// (At 0 Hz only the linearised model's, static.)
+const FREQS: [f64; 7] = [0.0, 10.0, 50.0, 100.0, 150.0, 200.0, 250.0];
+
+/// The dip at `t` from its start, m (positive down), and its rate, m/s.
+fn dip(t: f64) -> (f64, f64) {
+    if (0.0..=DURATION).contains(&t) {
+        let w = TAU / DURATION;
+        (
+            0.5 * DEPTH * (1.0 - (w * t).cos()),
+            0.5 * DEPTH * w * (w * t).sin(),
+        )
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// A run: sample times (s, from the dip's start), spindle Fz (N), and the radial line load
+/// at each footprint position `xs` (m ahead of the spindle), N/m.
+struct Record {
+    t: Vec<f64>,
+    fz: Vec<f64>,
+    xs: Vec<f64>,
+    q: Vec<Vec<f64>>,
+}
+
+/// `∫ (y − base)·e^{−iωt} dt` over `t >= lo`, as (re, im).
+fn fourier(t: &[f64], y: &[f64], f: f64, lo: f64, base: f64) -> (f64, f64) {
+    let dt = t[1] - t[0];
+    let (mut re, mut im) = (0.0, 0.0);
+    for (&ti, &yi) in t.iter().zip(y) {
+        if ti >= lo {
+            let w = TAU * f * ti;
+            re += (yi - base) * w.cos() * dt;
+            im -= (yi - base) * w.sin() * dt;
+        }
+    }
+    (re, im)
+}
+
+fn div(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+
+impl Record {
+    fn before(&self, y: &[f64]) -> f64 {
+        let v: Vec<f64> = self
+            .t
+            .iter()
+            .zip(y)
+            .filter(|p| *p.0 < 0.0)
+            .map(|p| *p.1)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+    fn column(&self, k: usize) -> Vec<f64> {
+        self.q.iter().map(|v| v[k]).collect()
+    }
+    fn centre(&self) -> usize {
+        (0..self.xs.len())
+            .min_by(|&a, &b| self.xs[a].abs().total_cmp(&self.xs[b].abs()))
+            .unwrap()
+    }
+    /// (Fz/z, q_c/z) at `f`, each (re, im).
+    fn transfer(&self, f: f64) -> ((f64, f64), (f64, f64)) {
+        let z: Vec<f64> = self.t.iter().map(|t| dip(*t).0).collect();
+        let zf = fourier(&self.t, &z, f, -0.001, 0.0);
+        let fz = fourier(&self.t, &self.fz, f, -0.001, self.before(&self.fz));
+        let qc = self.column(self.centre());
+        let q = fourier(&self.t, &qc, f, -0.001, self.before(&qc));
+        (div(fz, zf), div(q, zf))
+    }
+    /// Mean frequency of the Fz ringing after the dip, from its upward zero crossings, Hz.
+    fn ringing_hz(&self) -> f64 {
+        let base = self.before(&self.fz);
+        let ups: Vec<f64> = (1..self.t.len())
+            .filter(|&i| self.t[i] > 2.0 * DURATION && self.t[i] < 0.15)
+            .filter(|&i| self.fz[i - 1] < base && self.fz[i] >= base)
+            .map(|i| {
+                let (a, b) = (self.fz[i - 1] - base, self.fz[i] - base);
+                self.t[i - 1] + (self.t[i] - self.t[i - 1]) * -a / (b - a)
+            })
+            .collect();
+        (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0])
+    }
+}
+
+fn full_run(tire: &TireFile, preload: f64) -> Record {
+    let params = FullParams::from_tire(tire, SEGMENTS).unwrap();
+    let opts = ModelOptions {
+        friction: false,
+        ..ModelOptions::default()
+    };
+    let mut model = FullModel::new(params, opts).unwrap();
+    let prep = cleat::prepare(&mut model, Surface::Flat, preload).unwrap();
+    let mut s = prep.state;
+    s.t = 0.0;
+    let road = Road {
+        surface: Surface::Flat,
+        cleat: None,
+    };
+    let (dt, tread) = (model.dt(), model.d.tread_len);
+    let kx = model.params.tread_radial_stiffness * model.params.tread_width;
+    let lead = 0.05;
+    // The nodes under the spindle's lower half within the footprint window.
+    let nodes: Vec<usize> = (0..s.pos.len())
+        .filter(|&i| (s.pos[i][0] - s.center[0]).abs() < 0.16 && s.pos[i][1] < s.center[1])
+        .collect();
+    let mut rec = Record {
+        t: vec![],
+        fz: vec![],
+        xs: nodes.iter().map(|&i| s.pos[i][0] - s.center[0]).collect(),
+        q: vec![],
+    };
+    for _ in 0..((lead + AFTER) / dt) as usize {
+        let (_, rate) = dip(s.t - lead + 0.5 * dt);
+        let ctl = Control {
+            spindle: Spindle::Velocity([0.0, -rate]),
+            spin: Spin::Free { torque: 0.0 },
+            relax: 0.0,
+        };
+        let o = model.step(&mut s, &road, &ctl);
+        rec.t.push(s.t - lead);
+        rec.fz.push(o.fz);
+        rec.q.push(
+            nodes
+                .iter()
+                .map(|&i| kx * (tread - s.pos[i][1]).max(0.0))
+                .collect(),
+        );
+    }
+    rec
+}
+
+fn reduced_run(tire: &TireFile, preload: f64) -> Record {
+    const N: usize = DEFAULT_N;
+    const M: usize = DEFAULT_M;
+    let p = params_from_tire(tire).unwrap();
+    let mut su =
+        reduced::ReducedSetup::new(tire.clone(), reduced_host::build(&p, 1e4, N, M).unwrap())
+            .unwrap();
+    let (d, _) = reduced::preload(&mut su, preload).unwrap();
+    let z = su.r0 - d;
+    let c = Coefficients::<f64, N, M>::new(&p, 1e4).unwrap();
+    let mut s = State::<f64, N, M>::rest();
+    let (a, r) = (p.footprint_half_angle, p.belt_radius);
+    let dphi = 2.0 * a / (M - 1) as f64;
+    let mut rec = Record {
+        t: vec![],
+        fz: vec![],
+        xs: (0..M)
+            .map(|j| r * (PI - a + dphi * j as f64).sin())
+            .collect(),
+        q: vec![],
+    };
+    // Settled from rest for 4 s (the modes' transients decay to well under 0.01 N).
+    let lead = 4.0;
+    let dt = c.dt();
+    for i in 0..((lead + AFTER) / dt).round() as usize {
+        let t = i as f64 * dt - lead;
+        let (depth, rate) = dip(t);
+        let o = step(
+            &c,
+            &mut s,
+            &Input {
+                spindle_position: [0.0, z - depth],
+                spindle_velocity: [0.0, -rate],
+                spin: RSpin::Torque(0.0),
+                friction: 0.0,
+                road: &FlatRoad as &dyn RoadProfile<f64>,
+            },
+        );
+        if t + dt > -0.05 {
+            rec.t.push(t + dt);
+            rec.fz.push(o.fz);
+            rec.q.push(s.load.iter().map(|l| -l / (r * dphi)).collect());
+        }
+    }
+    rec
+}
+
+/// Node forces and the wheel's Fz of the full model's structure at `s`, flattened.
+fn forces(m: &mut FullModel, s: &FullState) -> (Vec<f64>, f64) {
+    let (f, fw, _) = m.structural_forces(s);
+    (f.iter().flat_map(|v| [v[0], v[1]]).collect(), fw[1])
+}
+
+/// The linearisation about `s0`: `K = −∂F/∂x`, `g = ∂F/∂z_c`, `a = ∂Fz/∂x`, `b = ∂Fz/∂z_c`.
+fn linearise(m: &mut FullModel, s0: &FullState) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
+    let n = 2 * s0.pos.len();
+    let h = 1e-7 * m.params.belt_radius;
+    let mut k = DMatrix::zeros(n, n);
+    let mut a = DVector::zeros(n);
+    for j in 0..n {
+        let (mut sp, mut sm) = (s0.clone(), s0.clone());
+        sp.pos[j / 2][j % 2] += h;
+        sm.pos[j / 2][j % 2] -= h;
+        let ((fp, wp), (fm, wm)) = (forces(m, &sp), forces(m, &sm));
+        for i in 0..n {
+            k[(i, j)] = -(fp[i] - fm[i]) / (2.0 * h);
+        }
+        a[j] = (wp - wm) / (2.0 * h);
+    }
+    let (mut sp, mut sm) = (s0.clone(), s0.clone());
+    sp.center[1] += h;
+    sm.center[1] -= h;
+    let ((fp, wp), (fm, wm)) = (forces(m, &sp), forces(m, &sm));
+    let g = DVector::from_iterator(n, fp.iter().zip(&fm).map(|(p, q)| (p - q) / (2.0 * h)));
+    (k, g, a, (wp - wm) / (2.0 * h))
+}
+
+/// The belt chain's axial part `Σ EA/l0·t·tᵀ` and tension part `Σ (T/l)(I − t·tᵀ)` of the
+/// stiffness at `s`, over the segments `keep` selects.
+fn chain_terms(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> [DMatrix<f64>; 2] {
+    let nn = s.pos.len();
+    let mut out = [
+        DMatrix::zeros(2 * nn, 2 * nn),
+        DMatrix::zeros(2 * nn, 2 * nn),
+    ];
+    for j in (0..nn).filter(|&j| keep(j)) {
+        let jn = (j + 1) % nn;
+        let d = [s.pos[jn][0] - s.pos[j][0], s.pos[jn][1] - s.pos[j][1]];
+        let l = d[0].hypot(d[1]);
+        let t = [d[0] / l, d[1] / l];
+        let tension = m.d.ka * (l - m.d.l0);
+        for (p, q) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let tt = t[p] * t[q];
+            let eye = if p == q { 1.0 } else { 0.0 };
+            for (mat, v) in out.iter_mut().zip([m.d.ka * tt, tension / l * (eye - tt)]) {
+                mat[(2 * j + p, 2 * j + q)] += v;
+                mat[(2 * jn + p, 2 * jn + q)] += v;
+                mat[(2 * j + p, 2 * jn + q)] -= v;
+                mat[(2 * jn + p, 2 * j + q)] -= v;
+            }
+        }
+    }
+    out
+}
+
+fn main() {
+    let preload: f64 = std::env::args()
+        .nth(1)
+        .map_or(4450.0, |s| s.parse().expect("PRELOAD_N: a number"));
+    let tire = TireFile::load_or_default(None).unwrap();
+    let full = full_run(&tire, preload);
+    let red = reduced_run(&tire, preload);
+
+    // The linearised full model.
+    let params = FullParams::from_tire(&tire, SEGMENTS).unwrap();
+    let opts = ModelOptions {
+        friction: false,
+        ..ModelOptions::default()
+    };
+    let mut model = FullModel::new(params, opts).unwrap();
+    let loaded = cleat::prepare(&mut model, Surface::Flat, preload)
+        .unwrap()
+        .state;
+    let tread = model.d.tread_len;
+    let nn = loaded.pos.len();
+    let k_node = model.params.tread_radial_stiffness
+        * model.params.tread_width
+        * TAU
+        * model.params.belt_radius
+        / nn as f64;
+    let contact: Vec<usize> = (0..nn)
+        .filter(|&i| loaded.pos[i][1] < tread && loaded.pos[i][1] < loaded.center[1])
+        .collect();
+    let centre = *contact
+        .iter()
+        .min_by(|&&i, &&j| {
+            let x = |k: usize| (loaded.pos[k][0] - loaded.center[0]).abs();
+            x(i).total_cmp(&x(j))
+        })
+        .unwrap();
+    let mut circle = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
+    circle.theta = loaded.theta;
+    let (kl, gl, al, bl) = linearise(&mut model, &loaded);
+    let (kc, gc, ac, bc) = linearise(&mut model, &circle);
+    let (c0, c1) = (contact[0], contact[contact.len() - 1]);
+    let patch = move |j: usize| j >= c0 && j < c1;
+    let all = |_: usize| true;
+    let [ax_l, ten_l] = chain_terms(&model, &loaded, &all);
+    let [ax_c, ten_c] = chain_terms(&model, &circle, &all);
+    let [ax_lp, _] = chain_terms(&model, &loaded, &patch);
+    let [ax_cp, _] = chain_terms(&model, &circle, &patch);
+    let rest = (&kl - &kc) - ((&ax_l + &ten_l) - (&ax_c + &ten_c));
+    println!(
+        "# {preload} N, {} nodes in contact; |K_loaded − K_circle| = {:.3e} N/m, of which the \
+         belt chain's terms leave {:.3e}",
+        contact.len(),
+        (&kl - &kc).norm(),
+        rest.norm()
+    );
+    let linear_cases = [
+        ("loaded", kl.clone(), &gl, &al, bl),
+        ("circle", kc.clone(), &gc, &ac, bc),
+        ("circle, axial loaded", &kc + (&ax_l - &ax_c), &gc, &ac, bc),
+        (
+            "circle, axial loaded (patch)",
+            &kc + (&ax_lp - &ax_cp),
+            &gc,
+            &ac,
+            bc,
+        ),
+        (
+            "circle, tension loaded",
+            &kc + (&ten_l - &ten_c),
+            &gc,
+            &ac,
+            bc,
+        ),
+    ];
+    let mass = model.d.m;
+    println!("# transfer from the spindle's dip z: Fz/z (N/m) and q_c/z (N/m per m), real parts");
+    print!(
+        "{:>6}  {:>21}  {:>21}",
+        "f Hz", "full model", "reduced model"
+    );
+    for (name, ..) in &linear_cases {
+        print!("  {name:>29}");
+    }
+    println!();
+    for f in FREQS {
+        if f > 0.0 {
+            let (ff, fq) = full.transfer(f);
+            let (rf, rq) = red.transfer(f);
+            print!(
+                "{f:6.0}  {:10.3e} {:10.3e}  {:10.3e} {:10.3e}",
+                ff.0, fq.0, rf.0, rq.0
+            );
+        } else {
+            print!("{f:6.0}  {:>21}  {:>21}", "", "");
+        }
+        let w2 = (TAU * f).powi(2);
+        for (_, k, g, a, b) in &linear_cases {
+            let mut am = k.clone();
+            for &i in &contact {
+                am[(2 * i + 1, 2 * i + 1)] += k_node;
+            }
+            for i in 0..am.nrows() {
+                am[(i, i)] -= w2 * mass;
+            }
+            // A dip δz lowers the centre by δz: δz_c = −1 per unit dip.
+            let u = -am.lu().solve(g).unwrap();
+            let fz = a.dot(&u) - b;
+            let qc = -k_node / (TAU * model.params.belt_radius / nn as f64) * u[2 * centre + 1];
+            print!("  {fz:14.3e} {qc:14.3e}");
+        }
+        println!();
+    }
+
+    // The footprint's line load at the ringing frequency, per unit Fz.
+    for (name, rec) in [("full", &full), ("reduced", &red)] {
+        let f = rec.ringing_hz();
+        let fz = fourier(&rec.t, &rec.fz, f, 2.0 * DURATION, rec.before(&rec.fz));
+        println!(
+            "# {name} model: Fz rings at {f:.2} Hz; x (mm), static line load (N/m), line load at {f:.2} Hz per unit Fz (1/m, re im)"
+        );
+        let mut order: Vec<usize> = (0..rec.xs.len()).collect();
+        order.sort_by(|&a, &b| rec.xs[a].total_cmp(&rec.xs[b]));
+        for k in order {
+            let y = rec.column(k);
+            let q0 = rec.before(&y);
+            if q0 <= 0.0 {
+                continue;
+            }
+            let q = div(fourier(&rec.t, &y, f, 2.0 * DURATION, q0), fz);
+            println!("{:8.1} {q0:9.0} {:8.3} {:8.3}", rec.xs[k] * 1e3, q.0, q.1);
+        }
+    }
+}
