@@ -10,9 +10,10 @@
 //!    0.5 s after the dip. For the full model (256 segments) `q_c` is the tread's radial
 //!    stiffness times the centre node's penetration; for the reduced model it is the radial
 //!    force on the centre element over its arc.
-//! 2. The same transfer functions of the full model **linearised** (its own force routine,
-//!    central differences, as `ringtire_host_sim::full::linear`) with the nodes in contact
-//!    held on vertical tread springs, `(K + K_c − ω²M)·u = ∂F/∂z_c·δz_c`, about two states:
+//! 2. The same transfer functions of the full model **linearised**
+//!    (`ringtire_host_sim::full::linear::linearise_about`, its own force routine by central
+//!    differences) with the nodes in contact held on vertical tread springs,
+//!    `(K + K_c − ω²M)·u = ∂F/∂z_c·δz_c`, about two states:
 //!    its loaded equilibrium (the flattened footprint), and the unloaded circle at the same
 //!    spindle height with the same nodes on springs. Then the circle's stiffness with the
 //!    belt chain's axial term `Σ EA/l·t·tᵀ` taken at the loaded shape, over all segments and
@@ -26,12 +27,13 @@
 //! The README ("What is left of the excursions") quotes its output.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use ringtire::reduced::{
     Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
 };
 use ringtire_host_sim::full::{
     Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, State as FullState, Surface,
+    linear,
 };
 use ringtire_host_sim::reduced_host::{self, params_from_tire};
 use ringtire_host_sim::rigs::{cleat, reduced};
@@ -227,36 +229,6 @@ fn reduced_run(tire: &TireFile, preload: f64) -> Record {
     rec
 }
 
-/// Node forces and the wheel's Fz of the full model's structure at `s`, flattened.
-fn forces(m: &mut FullModel, s: &FullState) -> (Vec<f64>, f64) {
-    let (f, fw, _) = m.structural_forces(s);
-    (f.iter().flat_map(|v| [v[0], v[1]]).collect(), fw[1])
-}
-
-/// The linearisation about `s0`: `K = −∂F/∂x`, `g = ∂F/∂z_c`, `a = ∂Fz/∂x`, `b = ∂Fz/∂z_c`.
-fn linearise(m: &mut FullModel, s0: &FullState) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
-    let n = 2 * s0.pos.len();
-    let h = 1e-7 * m.params.belt_radius;
-    let mut k = DMatrix::zeros(n, n);
-    let mut a = DVector::zeros(n);
-    for j in 0..n {
-        let (mut sp, mut sm) = (s0.clone(), s0.clone());
-        sp.pos[j / 2][j % 2] += h;
-        sm.pos[j / 2][j % 2] -= h;
-        let ((fp, wp), (fm, wm)) = (forces(m, &sp), forces(m, &sm));
-        for i in 0..n {
-            k[(i, j)] = -(fp[i] - fm[i]) / (2.0 * h);
-        }
-        a[j] = (wp - wm) / (2.0 * h);
-    }
-    let (mut sp, mut sm) = (s0.clone(), s0.clone());
-    sp.center[1] += h;
-    sm.center[1] -= h;
-    let ((fp, wp), (fm, wm)) = (forces(m, &sp), forces(m, &sm));
-    let g = DVector::from_iterator(n, fp.iter().zip(&fm).map(|(p, q)| (p - q) / (2.0 * h)));
-    (k, g, a, (wp - wm) / (2.0 * h))
-}
-
 /// The belt chain's axial part `Σ EA/l0·t·tᵀ` and tension part `Σ (T/l)(I − t·tᵀ)` of the
 /// stiffness at `s`, over the segments `keep` selects.
 fn chain_terms(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> [DMatrix<f64>; 2] {
@@ -322,8 +294,9 @@ fn main() {
         .unwrap();
     let mut circle = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
     circle.theta = loaded.theta;
-    let (kl, gl, al, bl) = linearise(&mut model, &loaded);
-    let (kc, gc, ac, bc) = linearise(&mut model, &circle);
+    let lin_l = linear::linearise_about(&mut model, &loaded);
+    let lin_c = linear::linearise_about(&mut model, &circle);
+    let (kl, kc) = (&lin_l.k, &lin_c.k);
     let (c0, c1) = (contact[0], contact[contact.len() - 1]);
     let patch = move |j: usize| j >= c0 && j < c1;
     let all = |_: usize| true;
@@ -331,34 +304,26 @@ fn main() {
     let [ax_c, ten_c] = chain_terms(&model, &circle, &all);
     let [ax_lp, _] = chain_terms(&model, &loaded, &patch);
     let [ax_cp, _] = chain_terms(&model, &circle, &patch);
-    let rest = (&kl - &kc) - ((&ax_l + &ten_l) - (&ax_c + &ten_c));
+    let rest = (kl - kc) - ((&ax_l + &ten_l) - (&ax_c + &ten_c));
     println!(
         "# {preload} N, {} nodes in contact; |K_loaded − K_circle| = {:.3e} N/m, of which the \
          belt chain's terms leave {:.3e}",
         contact.len(),
-        (&kl - &kc).norm(),
+        (kl - kc).norm(),
         rest.norm()
     );
+    // (name, stiffness, the linearisation whose rim and Fz terms go with it)
     let linear_cases = [
-        ("loaded", kl.clone(), &gl, &al, bl),
-        ("circle", kc.clone(), &gc, &ac, bc),
-        ("circle, axial loaded", &kc + (&ax_l - &ax_c), &gc, &ac, bc),
+        ("loaded", kl.clone(), &lin_l),
+        ("circle", kc.clone(), &lin_c),
+        ("circle, axial loaded", kc + (&ax_l - &ax_c), &lin_c),
         (
             "circle, axial loaded (patch)",
-            &kc + (&ax_lp - &ax_cp),
-            &gc,
-            &ac,
-            bc,
+            kc + (&ax_lp - &ax_cp),
+            &lin_c,
         ),
-        (
-            "circle, tension loaded",
-            &kc + (&ten_l - &ten_c),
-            &gc,
-            &ac,
-            bc,
-        ),
+        ("circle, tension loaded", kc + (&ten_l - &ten_c), &lin_c),
     ];
-    let mass = model.d.m;
     println!("# transfer from the spindle's dip z: Fz/z (N/m) and q_c/z (N/m per m), real parts");
     print!(
         "{:>6}  {:>21}  {:>21}",
@@ -379,18 +344,8 @@ fn main() {
         } else {
             print!("{f:6.0}  {:>21}  {:>21}", "", "");
         }
-        let w2 = (TAU * f).powi(2);
-        for (_, k, g, a, b) in &linear_cases {
-            let mut am = k.clone();
-            for &i in &contact {
-                am[(2 * i + 1, 2 * i + 1)] += k_node;
-            }
-            for i in 0..am.nrows() {
-                am[(i, i)] -= w2 * mass;
-            }
-            // A dip δz lowers the centre by δz: δz_c = −1 per unit dip.
-            let u = -am.lu().solve(g).unwrap();
-            let fz = a.dot(&u) - b;
+        for (_, k, lin) in &linear_cases {
+            let (fz, u) = lin.dip_response_with(k, &contact, k_node, f).unwrap();
             let qc = -k_node / (TAU * model.params.belt_radius / nn as f64) * u[2 * centre + 1];
             print!("  {fz:14.3e} {qc:14.3e}");
         }

@@ -13,7 +13,7 @@
 
 use ringtire::reduced::{DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin};
 use ringtire_host_sim::full::{
-    Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, Surface,
+    Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, Surface, linear,
 };
 use ringtire_host_sim::reduced_host::{self, params_from_tire};
 use ringtire_host_sim::rigs::compare::REFERENCE_SEGMENTS;
@@ -162,4 +162,122 @@ fn the_loaded_tire_rings_alike_in_both_models_after_a_spindle_kick() {
             full.1
         );
     }
+}
+
+/// The full model, standing and frictionless under the preload, dipped as above: the vertical
+/// dynamic stiffness at the spindle, Fz over the dip at each of `freqs`, from the Fourier
+/// transforms of the Fz change and of the dip over 0.5 s, N/m (real parts).
+fn full_dip_stiffness(tire: &TireFile, freqs: &[f64]) -> Vec<f64> {
+    let params = FullParams::from_tire(tire, REFERENCE_SEGMENTS).unwrap();
+    let opts = ModelOptions {
+        friction: false,
+        ..ModelOptions::default()
+    };
+    let mut model = FullModel::new(params, opts).unwrap();
+    let prep = cleat::prepare(&mut model, Surface::Flat, PRELOAD).unwrap();
+    let mut s = prep.state;
+    s.t = 0.0;
+    let road = Road {
+        surface: Surface::Flat,
+        cleat: None,
+    };
+    let dt = model.dt();
+    let fz0 = model
+        .step(
+            &mut s.clone(),
+            &road,
+            &Control {
+                spindle: Spindle::Velocity([0.0, 0.0]),
+                spin: Spin::Free { torque: 0.0 },
+                relax: 0.0,
+            },
+        )
+        .fz;
+    let mut rec = Vec::new();
+    s.t = 0.0;
+    for _ in 0..(0.5 / dt) as usize {
+        let (_, rate) = dip(s.t + 0.5 * dt);
+        let o = model.step(
+            &mut s,
+            &road,
+            &Control {
+                spindle: Spindle::Velocity([0.0, -rate]),
+                spin: Spin::Free { torque: 0.0 },
+                relax: 0.0,
+            },
+        );
+        rec.push([s.t, o.fz - fz0, dip(s.t).0]);
+    }
+    freqs
+        .iter()
+        .map(|&f| {
+            let (mut fr, mut fi, mut zr, mut zi) = (0.0, 0.0, 0.0, 0.0);
+            for r in &rec {
+                let (sn, cs) = (std::f64::consts::TAU * f * r[0]).sin_cos();
+                (fr, fi) = (fr + r[1] * cs, fi - r[1] * sn);
+                (zr, zi) = (zr + r[2] * cs, zi - r[2] * sn);
+            }
+            (fr * zr + fi * zi) / (zr * zr + zi * zi)
+        })
+        .collect()
+}
+
+/// Measured (printed with `--nocapture`): 3.149e5 / 3.225e5, -8.377e5 / -8.180e5, 2.447e6 /
+/// 2.454e6, 1.719e6 / 1.715e6 and 1.569e6 / 1.565e6 N/m at 10, 50, 100, 150 and 200 Hz
+/// (time-stepped / linearised about the loaded state); linearised about the unloaded circle
+/// instead, with the same nodes on springs, the static stiffness is 6.3 % higher (366.7
+/// against 345.1 kN/m). With the circle's linearisation in place of the loaded state's the
+/// 10 Hz figure would be 3.453e5, 9.6 % off. The README's "Where the deficit comes from"
+/// rests on this agreement.
+#[test]
+fn the_full_model_linearised_about_its_loaded_state_gives_its_own_vertical_dynamics() {
+    let tire = TireFile::load_or_default(None).unwrap();
+    let freqs = [10.0, 50.0, 100.0, 150.0, 200.0];
+    let stepped = full_dip_stiffness(&tire, &freqs);
+    let params = FullParams::from_tire(&tire, REFERENCE_SEGMENTS).unwrap();
+    let opts = ModelOptions {
+        friction: false,
+        ..ModelOptions::default()
+    };
+    let mut model = FullModel::new(params, opts).unwrap();
+    let loaded = cleat::prepare(&mut model, Surface::Flat, PRELOAD)
+        .unwrap()
+        .state;
+    let tread = model.d.tread_len;
+    let nodes = loaded.pos.len();
+    // The tread under each node in contact, linearised: radial stiffness per area times the
+    // width and the node's share of the belt's length.
+    let k_node = model.params.tread_radial_stiffness
+        * model.params.tread_width
+        * std::f64::consts::TAU
+        * model.params.belt_radius
+        / nodes as f64;
+    let contact: Vec<usize> = (0..nodes)
+        .filter(|&i| loaded.pos[i][1] < tread && loaded.pos[i][1] < loaded.center[1])
+        .collect();
+    assert!(contact.len() > 5, "{} nodes in contact", contact.len());
+    let lin = linear::linearise_about(&mut model, &loaded);
+    for (&f, &k_stepped) in freqs.iter().zip(&stepped) {
+        let (k_lin, _) = lin.dip_response(&contact, k_node, f).unwrap();
+        println!("{f} Hz: Fz/z {k_stepped:.4e} time-stepped, {k_lin:.4e} linearised");
+        let rel = k_lin / k_stepped - 1.0;
+        assert!(
+            rel.abs() < 0.05,
+            "{f} Hz: linearised {k_lin:.4e} against {k_stepped:.4e} N/m ({:+.1} %)",
+            100.0 * rel
+        );
+    }
+    let circle = {
+        let mut c = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
+        c.theta = loaded.theta;
+        c
+    };
+    let (k_loaded, _) = lin.dip_response(&contact, k_node, 0.0).unwrap();
+    let lin_c = linear::linearise_about(&mut model, &circle);
+    let (k_circle, _) = lin_c.dip_response(&contact, k_node, 0.0).unwrap();
+    println!("static: {k_loaded:.4e} loaded, {k_circle:.4e} about the circle");
+    assert!(
+        k_circle > 1.03 * k_loaded,
+        "about the circle {k_circle:.4e} against {k_loaded:.4e} N/m"
+    );
 }

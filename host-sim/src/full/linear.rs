@@ -204,3 +204,102 @@ pub fn ring_modes(all: &[LinearMode], max_wave_number: usize) -> Vec<Option<Line
     }
     v
 }
+
+/// The full model linearised about a state `s` that need not be the reference: a loaded
+/// equilibrium, say, with its flattened footprint. From the structural node forces `F` (belt,
+/// inflation, sidewall; no contact) by central differences, with the rim at `s.center`:
+/// `k = −∂F/∂x` (N/m, node-major `[x₀, z₀, x₁, …]`, not symmetrised: about a loaded state
+/// the follower pressure makes it slightly unsymmetric), `g = ∂F/∂z_c` (the node forces per
+/// metre of the rim's height, N/m), `a = ∂Fz/∂x` and `b = ∂Fz/∂z_c` for the force the tire
+/// puts on the wheel, N/m. The spin angle is held.
+#[derive(Clone, Debug)]
+pub struct Linearised {
+    /// Stiffness, N/m.
+    pub k: DMatrix<f64>,
+    /// Node forces per unit rim height, N/m.
+    pub g: DVector<f64>,
+    /// Wheel Fz per unit node displacement, N/m.
+    pub a: DVector<f64>,
+    /// Wheel Fz per unit rim height, N/m.
+    pub b: f64,
+    /// Node mass, kg.
+    pub mass: f64,
+}
+
+/// Node forces and the wheel's Fz at `s`, node forces flattened.
+fn forces_and_fz(model: &mut FullModel, s: &State) -> (Vec<f64>, f64) {
+    let (f, fw, _) = model.structural_forces(s);
+    (f.iter().flat_map(|v| [v[0], v[1]]).collect(), fw[1])
+}
+
+/// [`Linearised`] about `s`.
+#[must_use]
+pub fn linearise_about(model: &mut FullModel, s: &State) -> Linearised {
+    let n = 2 * s.pos.len();
+    let h = FD_REL * model.params.belt_radius;
+    let mut k = DMatrix::zeros(n, n);
+    let mut a = DVector::zeros(n);
+    for j in 0..n {
+        let (mut sp, mut sm) = (s.clone(), s.clone());
+        sp.pos[j / 2][j % 2] += h;
+        sm.pos[j / 2][j % 2] -= h;
+        let ((fp, wp), (fm, wm)) = (forces_and_fz(model, &sp), forces_and_fz(model, &sm));
+        for i in 0..n {
+            k[(i, j)] = -(fp[i] - fm[i]) / (2.0 * h);
+        }
+        a[j] = (wp - wm) / (2.0 * h);
+    }
+    let (mut sp, mut sm) = (s.clone(), s.clone());
+    sp.center[1] += h;
+    sm.center[1] -= h;
+    let ((fp, wp), (fm, wm)) = (forces_and_fz(model, &sp), forces_and_fz(model, &sm));
+    let g = DVector::from_iterator(n, fp.iter().zip(&fm).map(|(p, q)| (p - q) / (2.0 * h)));
+    Linearised {
+        k,
+        g,
+        a,
+        b: (wp - wm) / (2.0 * h),
+        mass: model.d.m,
+    }
+}
+
+impl Linearised {
+    /// The undamped harmonic response to the rim moving down by a unit amplitude at `f_hz`,
+    /// with the nodes `contact` each held to the road by a vertical spring `k_node` (N/m; the
+    /// tread, linearised): `(K + K_c − ω²M)·u = −g`. Returns the wheel's Fz per metre of the
+    /// dip (N/m; the vertical dynamic stiffness at the spindle) and the node displacements per
+    /// metre `u` (node-major). `None` where the system is singular (at a resonance).
+    #[must_use]
+    pub fn dip_response(
+        &self,
+        contact: &[usize],
+        k_node: f64,
+        f_hz: f64,
+    ) -> Option<(f64, DVector<f64>)> {
+        self.dip_response_with(&self.k, contact, k_node, f_hz)
+    }
+
+    /// As [`Linearised::dip_response`] with the stiffness `k` in place of `self.k` (the same
+    /// size), for a stiffness altered in part.
+    #[must_use]
+    pub fn dip_response_with(
+        &self,
+        k: &DMatrix<f64>,
+        contact: &[usize],
+        k_node: f64,
+        f_hz: f64,
+    ) -> Option<(f64, DVector<f64>)> {
+        let mut am = k.clone();
+        for &i in contact {
+            am[(2 * i + 1, 2 * i + 1)] += k_node;
+        }
+        let w2 = (std::f64::consts::TAU * f_hz).powi(2);
+        for i in 0..am.nrows() {
+            am[(i, i)] -= w2 * self.mass;
+        }
+        // A dip lowers the rim: δz_c = −1.
+        let u = -am.lu().solve(&self.g)?;
+        let fz = self.a.dot(&u) - self.b;
+        Some((fz, u))
+    }
+}
