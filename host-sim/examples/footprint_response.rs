@@ -19,7 +19,13 @@
 //!    belt chain's axial term `Σ EA/l·t·tᵀ` taken at the loaded shape, over all segments and
 //!    over only the segments of the contact patch, and with the chain's tension term
 //!    `Σ (T/l)(I − t·tᵀ)` taken at the loaded shape.
-//! 3. The radial line load along the footprint at the loaded vertical mode's frequency, per
+//! 3. The same from **modal models** of the linearised full model: a basis of
+//!    [`MODAL_BASIS`] modes (the reduced model's count at its default size: torsion and 16
+//!    cos/sin pairs), the stiffness projected on it, and the static residual flexibility
+//!    `K⁻¹ − Φ(ΦᵀKΦ)⁻¹Φᵀ` for the rest, the nodes in contact on the same springs. The basis is
+//!    the lowest modes of the unloaded circle (with the circle's stiffness: the reduced model's
+//!    structure; and with the loaded state's) or of the loaded structure itself.
+//! 4. The radial line load along the footprint at the loaded vertical mode's frequency, per
 //!    unit Fz, both models (by reciprocity, how strongly a road input at each point of the
 //!    footprint excites the mode that rings after a cleat).
 //!
@@ -27,7 +33,7 @@
 //! The README ("What is left of the excursions") quotes its output.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use ringtire::reduced::{
     Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
 };
@@ -47,6 +53,8 @@ const DURATION: f64 = 3e-3;
 const AFTER: f64 = 0.5;
 /// Full-model segments (the compare stage's reference).
 const SEGMENTS: usize = 256;
+/// Modes in the modal models' bases: the reduced model's torsion and 16 cos/sin pairs.
+const MODAL_BASIS: usize = 33;
 /// Frequencies of the transfer functions, Hz.
 /// (At 0 Hz only the linearised model's, static.)
 const FREQS: [f64; 7] = [0.0, 10.0, 50.0, 100.0, 150.0, 200.0, 250.0];
@@ -257,6 +265,60 @@ fn chain_terms(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> [D
     out
 }
 
+/// The lowest `count` modes of the symmetric part of `k` over the node mass `mass`, as
+/// columns (unit vectors), and the highest one's frequency, Hz.
+fn lowest_modes(k: &DMatrix<f64>, mass: f64, count: usize) -> (DMatrix<f64>, f64) {
+    let e = SymmetricEigen::new((k + k.transpose()) * (0.5 / mass));
+    let mut order: Vec<usize> = (0..e.eigenvalues.len()).collect();
+    order.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
+    let cols: Vec<DVector<f64>> = order[..count]
+        .iter()
+        .map(|&i| e.eigenvectors.column(i).into_owned())
+        .collect();
+    let top = e.eigenvalues[order[count - 1]].max(0.0).sqrt() / TAU;
+    (DMatrix::from_columns(&cols), top)
+}
+
+/// The dip response of the modal model with basis `phi` and stiffness `k` (symmetrised), the
+/// rim and Fz terms of `lin`: `u = H·(−g + S·f)`, `H = Φ(ΦᵀKΦ − ω²m)⁻¹Φᵀ + K⁻¹ −
+/// Φ(ΦᵀKΦ)⁻¹Φᵀ`, the contact forces `f = −k_node·Sᵀu` at the nodes `contact`. Returns Fz per
+/// metre of the dip and `u`.
+fn modal_dip(
+    lin: &linear::Linearised,
+    k: &DMatrix<f64>,
+    phi: &DMatrix<f64>,
+    contact: &[usize],
+    k_node: f64,
+    f_hz: f64,
+) -> (f64, DVector<f64>) {
+    let ks = (k + k.transpose()) * 0.5;
+    let kr = phi.transpose() * &ks * phi;
+    let w2m = (TAU * f_hz).powi(2) * lin.mass;
+    let mut dyn_r = kr.clone();
+    for i in 0..dyn_r.nrows() {
+        dyn_r[(i, i)] -= w2m;
+    }
+    let h = ks.try_inverse().unwrap() - phi * kr.try_inverse().unwrap() * phi.transpose()
+        + phi * dyn_r.try_inverse().unwrap() * phi.transpose();
+    let z: Vec<usize> = contact.iter().map(|&i| 2 * i + 1).collect();
+    let hg = &h * &lin.g;
+    let mut a = DMatrix::<f64>::identity(z.len(), z.len());
+    let mut rhs = DVector::<f64>::zeros(z.len());
+    for (p, &ip) in z.iter().enumerate() {
+        rhs[p] = -hg[ip];
+        for (q, &iq) in z.iter().enumerate() {
+            a[(p, q)] += k_node * h[(ip, iq)];
+        }
+    }
+    let uc = a.lu().solve(&rhs).unwrap();
+    let mut force = -lin.g.clone();
+    for (p, &ip) in z.iter().enumerate() {
+        force[ip] -= k_node * uc[p];
+    }
+    let u = &h * force;
+    (lin.a.dot(&u) - lin.b, u)
+}
+
 fn main() {
     let preload: f64 = std::env::args()
         .nth(1)
@@ -346,6 +408,33 @@ fn main() {
         }
         for (_, k, lin) in &linear_cases {
             let (fz, u) = lin.dip_response_with(k, &contact, k_node, f).unwrap();
+            let qc = -k_node / (TAU * model.params.belt_radius / nn as f64) * u[2 * centre + 1];
+            print!("  {fz:14.3e} {qc:14.3e}");
+        }
+        println!();
+    }
+
+    // Modal models of the linearised full model.
+    let (phi_c, top_c) = lowest_modes(kc, lin_l.mass, MODAL_BASIS);
+    let (phi_l, top_l) = lowest_modes(kl, lin_l.mass, MODAL_BASIS);
+    let modal_cases = [
+        ("circle modes, circle K", kc, &phi_c, &lin_c),
+        ("circle modes, loaded K", kl, &phi_c, &lin_l),
+        ("loaded modes, loaded K", kl, &phi_l, &lin_l),
+    ];
+    println!(
+        "# modal models, {MODAL_BASIS} modes (to {top_c:.0} Hz on the circle, {top_l:.0} Hz \
+         loaded) and the static residual: Fz/z and q_c/z"
+    );
+    print!("{:>6}", "f Hz");
+    for (name, ..) in &modal_cases {
+        print!("  {name:>29}");
+    }
+    println!();
+    for f in FREQS {
+        print!("{f:6.0}");
+        for (_, k, phi, lin) in &modal_cases {
+            let (fz, u) = modal_dip(lin, k, phi, &contact, k_node, f);
             let qc = -k_node / (TAU * model.params.belt_radius / nn as f64) * u[2 * centre + 1];
             print!("  {fz:14.3e} {qc:14.3e}");
         }
