@@ -337,16 +337,8 @@ fn main() {
     let loaded = cleat::prepare(&mut model, Surface::Flat, preload)
         .unwrap()
         .state;
-    let tread = model.d.tread_len;
     let nn = loaded.pos.len();
-    let k_node = model.params.tread_radial_stiffness
-        * model.params.tread_width
-        * TAU
-        * model.params.belt_radius
-        / nn as f64;
-    let contact: Vec<usize> = (0..nn)
-        .filter(|&i| loaded.pos[i][1] < tread && loaded.pos[i][1] < loaded.center[1])
-        .collect();
+    let (contact, k_node) = linear::flat_contact_springs(&model, &loaded);
     let centre = *contact
         .iter()
         .min_by(|&&i, &&j| {

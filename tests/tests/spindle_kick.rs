@@ -243,18 +243,7 @@ fn the_full_model_linearised_about_its_loaded_state_gives_its_own_vertical_dynam
     let loaded = cleat::prepare(&mut model, Surface::Flat, PRELOAD)
         .unwrap()
         .state;
-    let tread = model.d.tread_len;
-    let nodes = loaded.pos.len();
-    // The tread under each node in contact, linearised: radial stiffness per area times the
-    // width and the node's share of the belt's length.
-    let k_node = model.params.tread_radial_stiffness
-        * model.params.tread_width
-        * std::f64::consts::TAU
-        * model.params.belt_radius
-        / nodes as f64;
-    let contact: Vec<usize> = (0..nodes)
-        .filter(|&i| loaded.pos[i][1] < tread && loaded.pos[i][1] < loaded.center[1])
-        .collect();
+    let (contact, k_node) = linear::flat_contact_springs(&model, &loaded);
     assert!(contact.len() > 5, "{} nodes in contact", contact.len());
     let lin = linear::linearise_about(&mut model, &loaded);
     for (&f, &k_stepped) in freqs.iter().zip(&stepped) {

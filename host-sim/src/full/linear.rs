@@ -303,3 +303,20 @@ impl Linearised {
         Some((fz, u))
     }
 }
+
+/// The nodes of `s` whose tread reaches a flat road at `z = 0` (below the rim's centre, less
+/// than a tread thickness up), and the tread under each, linearised as a vertical spring:
+/// radial stiffness per area × tread width × the node's share of the belt's length, N/m. For
+/// [`Linearised::dip_response`].
+#[must_use]
+pub fn flat_contact_springs(model: &FullModel, s: &State) -> (Vec<usize>, f64) {
+    let nodes = s.pos.len();
+    let tread = model.d.tread_len;
+    let contact = (0..nodes)
+        .filter(|&i| s.pos[i][1] < tread && s.pos[i][1] < s.center[1])
+        .collect();
+    let p = &model.params;
+    let k_node = p.tread_radial_stiffness * p.tread_width * std::f64::consts::TAU * p.belt_radius
+        / nodes as f64;
+    (contact, k_node)
+}
