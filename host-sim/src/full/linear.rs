@@ -41,12 +41,7 @@ pub struct LinearMode {
 }
 
 fn forces(model: &mut FullModel, s: &State) -> Vec<f64> {
-    model
-        .structural_forces(s)
-        .0
-        .iter()
-        .flat_map(|f| [f[0], f[1]])
-        .collect()
+    forces_and_fz(model, s).0
 }
 
 /// `K·v` by central differences of the node forces about `s` (velocities zero).
@@ -99,18 +94,11 @@ pub fn max_eigenvalue(model: &mut FullModel, s: &State, iterations: usize) -> f6
 pub fn matrices(model: &mut FullModel) -> (DMatrix<f64>, DMatrix<f64>) {
     let s0 = model.initial_state([0.0, 0.0], [0.0, 0.0], 0.0);
     let n = 2 * s0.pos.len();
-    let h = FD_REL * model.params.belt_radius;
-    let mut k = DMatrix::zeros(n, n);
+    let k = linearise_about(model, &s0).k;
     let mut c = DMatrix::zeros(n, n);
+    let hv = 1e-4;
     for j in 0..n {
         let (node, comp) = (j / 2, j % 2);
-        let mut sp = s0.clone();
-        let mut sm = s0.clone();
-        sp.pos[node][comp] += h;
-        sm.pos[node][comp] -= h;
-        let fp = forces(model, &sp);
-        let fm = forces(model, &sm);
-        let hv = 1e-4;
         let mut vp = s0.clone();
         let mut vm = s0.clone();
         vp.vel[node][comp] += hv;
@@ -118,7 +106,6 @@ pub fn matrices(model: &mut FullModel) -> (DMatrix<f64>, DMatrix<f64>) {
         let gp = forces(model, &vp);
         let gm = forces(model, &vm);
         for i in 0..n {
-            k[(i, j)] = -(fp[i] - fm[i]) / (2.0 * h);
             c[(i, j)] = -(gp[i] - gm[i]) / (2.0 * hv);
         }
     }
