@@ -588,11 +588,16 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // into the footprint; it raises the tension at the bottom over its mean by
     // −½Σ K_R·w_j·ψ_j·sgn(φ_j − π)·Δφ (`kr_wpsi` = cR·mb·Δφ/(2R) per unit w·s, times 2π).
     let mid = T::from_f64(0.5 * (M as f64 - 1.0));
-    let mut tilt = T::ZERO;
+    // (The signed products first, in a loop without a chain, then their sum in element order.)
+    let mut signed = [T::ZERO; M];
     for j in j0..j1 {
         let rel = c.dphi * (T::from_u32(j as u32) - mid) + delta;
         let ws = wj[j] * sj[j];
-        tilt += if rel > T::ZERO { ws } else { -ws };
+        signed[j] = if rel > T::ZERO { ws } else { -ws };
+    }
+    let mut tilt = T::ZERO;
+    for ws in signed.get(j0..j1).unwrap_or(&[]) {
+        tilt += *ws;
     }
     // The elements that can reach the road, from their modal position: the residual
     // flexibility moves each by at most res_max·Σ|F_k| (taken 10 µm larger, for rounding), and
@@ -826,7 +831,6 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (b0, b1) = (b0.min(M), b1.min(M));
     let primed = s.primed;
     let mut rate = [T::ZERO; M];
-    let mut total = T::ZERO;
     let q_range = (
         s.length_term.get_mut(b0..b1),
         s.length_term_set.get_mut(b0..b1),
@@ -843,12 +847,26 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             let r = (q_now - *q) * c.inv_dt;
             // (Not after a bad input: the previous value may be many periods old.)
             *rate = if *set && primed { r } else { T::ZERO };
-            total += *rate;
             (*q, *set) = (q_now, true);
         }
     }
-    for j in (0..b0).chain(b1..M) {
-        (s.length_term[j], s.length_term_set[j]) = (T::ZERO, false);
+    // Their sum, in element order (a loop of its own, so that the one above has no chain).
+    let mut total = T::ZERO;
+    for r in rate.get(b0..b1).unwrap_or(&[]) {
+        total += *r;
+    }
+    for (q, set) in s
+        .length_term
+        .iter_mut()
+        .zip(s.length_term_set.iter_mut())
+        .take(b0)
+    {
+        (*q, *set) = (T::ZERO, false);
+    }
+    if let (Some(q), Some(set)) = (s.length_term.get_mut(b1..), s.length_term_set.get_mut(b1..)) {
+        for (q, set) in q.iter_mut().zip(set) {
+            (*q, *set) = (T::ZERO, false);
+        }
     }
     let half = T::from_f64(0.5);
     let ends = match (s.length_term.get(b0), b1.checked_sub(1)) {
@@ -869,9 +887,15 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         carried[j] = omega_b * wres[j] - half_dphi * (before - after) - ends;
         before += rate[j];
     }
-    for j in 0..M {
-        s.load[j] = T::ZERO;
-        if j < j0 || j >= j1 || !reach[j] || hits[j] == 0 {
+    // Only the elements from j0 to j1 can carry a load or keep their shear.
+    s.load = [T::ZERO; M];
+    for (j, u) in s.shear.iter_mut().enumerate() {
+        if j < j0 || j >= j1 {
+            *u = T::ZERO;
+        }
+    }
+    for j in j0..j1 {
+        if !reach[j] || hits[j] == 0 {
             s.shear[j] = T::ZERO;
             continue;
         }
