@@ -28,6 +28,14 @@
 //! 4. The radial line load along the footprint at the loaded vertical mode's frequency, per
 //!    unit Fz, both models (by reciprocity, how strongly a road input at each point of the
 //!    footprint excites the mode that rings after a cleat).
+//! 5. **The vertical mode's shape in the footprint**, from the two linearisations with the
+//!    nodes in contact on their springs: the free mode with the largest vertical translation
+//!    (below 100 Hz) and the tread spring loads it puts on the nodes in contact, as shares of
+//!    their mean. Also with the belt's deforming tangential inertia (the tangential
+//!    displacement field's Fourier orders n >= 2, orthogonal to the rigid translations and
+//!    rotation) scaled by 0.01 and by 3, and the same shares under two static loads: the rim's
+//!    dip, and a uniform vertical force on every node with the rim held (the loading a belt's
+//!    vertical vibration puts on it).
 //!
 //! Run: `cargo run --release -p ringtire-host-sim --example footprint_response [PRELOAD_N]`.
 //! The README ("What is left of the excursions") quotes its output.
@@ -319,6 +327,104 @@ fn modal_dip(
     (lin.a.dot(&u) - lin.b, u)
 }
 
+/// Section 5 (module docs): the vertical mode's and two static loads' tread spring loads on
+/// the nodes in contact, as shares of their mean, for each linearisation in `lins`.
+fn vertical_mode_shares(
+    circle: &FullState,
+    lins: &[(&str, &linear::Linearised)],
+    contact: &[usize],
+    k_node: f64,
+) {
+    let nn = circle.pos.len();
+    let shares = |u: &DVector<f64>| -> Vec<f64> {
+        let f: Vec<f64> = contact.iter().map(|&i| u[2 * i + 1]).collect();
+        let mean = f.iter().sum::<f64>() / f.len() as f64;
+        f.iter().map(|x| x / mean).collect()
+    };
+    // The tangential field's orders n >= 2: Q = T (I − F Fᵀ) Tᵀ, with T the nodes' tangents
+    // (the circle's) and F the orthonormal n = 0, 1 patterns.
+    let er: Vec<[f64; 2]> = circle
+        .pos
+        .iter()
+        .map(|p| {
+            let d = [p[0] - circle.center[0], p[1] - circle.center[1]];
+            let l = d[0].hypot(d[1]);
+            [d[0] / l, d[1] / l]
+        })
+        .collect();
+    let mut tm = DMatrix::<f64>::zeros(2 * nn, nn);
+    for (i, e) in er.iter().enumerate() {
+        (tm[(2 * i, i)], tm[(2 * i + 1, i)]) = (e[1], -e[0]);
+    }
+    let phi: Vec<f64> = er.iter().map(|e| e[1].atan2(e[0])).collect();
+    let mut cols = vec![DVector::from_element(nn, 1.0 / (nn as f64).sqrt())];
+    for trig in [f64::cos, f64::sin] {
+        let v = DVector::from_iterator(nn, phi.iter().map(|&p| trig(p)));
+        let norm = v.norm();
+        cols.push(v / norm);
+    }
+    let f = DMatrix::from_columns(&cols);
+    let q = &tm * (DMatrix::<f64>::identity(nn, nn) - &f * f.transpose()) * tm.transpose();
+    let eye = DMatrix::<f64>::identity(2 * nn, 2 * nn);
+    println!(
+        "# the vertical mode's tread spring loads on the {} nodes in contact, as shares of their mean (outer to centre)",
+        contact.len()
+    );
+    let half = contact.len().div_ceil(2);
+    let row = |label: String, v: &[f64]| {
+        print!("{label:>52}");
+        for x in v.iter().take(half) {
+            print!(" {x:6.3}");
+        }
+        println!();
+    };
+    for &(name, lin) in lins {
+        let mut k = (&lin.k + lin.k.transpose()) * 0.5;
+        for &i in contact {
+            k[(2 * i + 1, 2 * i + 1)] += k_node;
+        }
+        for alpha in [1.0f64, 0.01, 3.0] {
+            // M^(−1/2) for M = m·(I − (1 − α)Q), Q a projector.
+            let mh = (&eye - &q + &q * (1.0 / alpha.sqrt())) * (1.0 / lin.mass.sqrt());
+            let e = SymmetricEigen::new(&mh * &k * &mh);
+            let mut best: Option<(f64, f64, DVector<f64>)> = None;
+            for (i, ev) in e.eigenvalues.iter().enumerate() {
+                let hz = ev.max(0.0).sqrt() / TAU;
+                if hz > 100.0 {
+                    continue;
+                }
+                let v = &mh * e.eigenvectors.column(i);
+                let z: f64 = (0..nn).map(|n| v[2 * n + 1]).sum();
+                let part = z * z / (nn as f64 * v.norm_squared());
+                if best.as_ref().is_none_or(|b| part > b.0) {
+                    best = Some((part, hz, v));
+                }
+            }
+            let (_, hz, v) = best.expect("a mode below 100 Hz");
+            row(
+                format!("{name}, mode at {hz:.1} Hz, deforming tangential inertia x{alpha}"),
+                &shares(&v),
+            );
+        }
+        let mut kc = lin.k.clone();
+        for &i in contact {
+            kc[(2 * i + 1, 2 * i + 1)] += k_node;
+        }
+        let lu = kc.lu();
+        let dip = -lu.solve(&lin.g).expect("regular");
+        let body = DVector::from_iterator(
+            2 * nn,
+            (0..2 * nn).map(|i| -f64::from(u8::from(i % 2 == 1))),
+        );
+        let body = lu.solve(&body).expect("regular");
+        row(format!("{name}, static, the rim's dip"), &shares(&dip));
+        row(
+            format!("{name}, static, a uniform force on the belt"),
+            &shares(&body),
+        );
+    }
+}
+
 fn main() {
     let preload: f64 = std::env::args()
         .nth(1)
@@ -432,6 +538,13 @@ fn main() {
         }
         println!();
     }
+
+    vertical_mode_shares(
+        &circle,
+        &[("loaded", &lin_l), ("circle", &lin_c)],
+        &contact,
+        k_node,
+    );
 
     // The footprint's line load at the ringing frequency, per unit Fz.
     for (name, rec) in [("full", &full), ("reduced", &red)] {
