@@ -46,8 +46,7 @@ use ringtire::reduced::{
     Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
 };
 use ringtire_host_sim::full::{
-    Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, State as FullState, Surface,
-    linear,
+    Control, FullModel, Road, Spin, Spindle, State as FullState, Surface, linear,
 };
 use ringtire_host_sim::reduced_host::{self, params_from_tire};
 use ringtire_host_sim::rigs::{cleat, reduced};
@@ -152,14 +151,7 @@ impl Record {
 }
 
 fn full_run(tire: &TireFile, preload: f64) -> Record {
-    let params = FullParams::from_tire(tire, SEGMENTS).unwrap();
-    let opts = ModelOptions {
-        friction: false,
-        ..ModelOptions::default()
-    };
-    let mut model = FullModel::new(params, opts).unwrap();
-    let prep = cleat::prepare(&mut model, Surface::Flat, preload).unwrap();
-    let mut s = prep.state;
+    let (mut model, mut s, _) = cleat::frictionless_standing(tire, SEGMENTS, preload).unwrap();
     s.t = 0.0;
     let road = Road {
         surface: Surface::Flat,
@@ -434,15 +426,8 @@ fn main() {
     let red = reduced_run(&tire, preload);
 
     // The linearised full model.
-    let params = FullParams::from_tire(&tire, SEGMENTS).unwrap();
-    let opts = ModelOptions {
-        friction: false,
-        ..ModelOptions::default()
-    };
-    let mut model = FullModel::new(params, opts).unwrap();
-    let loaded = cleat::prepare(&mut model, Surface::Flat, preload)
-        .unwrap()
-        .state;
+    let (mut model, loaded, circle) =
+        cleat::frictionless_standing(&tire, SEGMENTS, preload).unwrap();
     let nn = loaded.pos.len();
     let (contact, k_node) = linear::flat_contact_springs(&model, &loaded);
     let centre = *contact
@@ -452,8 +437,6 @@ fn main() {
             x(i).total_cmp(&x(j))
         })
         .unwrap();
-    let mut circle = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
-    circle.theta = loaded.theta;
     let lin_l = linear::linearise_about(&mut model, &loaded);
     let lin_c = linear::linearise_about(&mut model, &circle);
     let (kl, kc) = (&lin_l.k, &lin_c.k);

@@ -168,14 +168,8 @@ fn the_loaded_tire_rings_alike_in_both_models_after_a_spindle_kick() {
 /// dynamic stiffness at the spindle, Fz over the dip at each of `freqs`, from the Fourier
 /// transforms of the Fz change and of the dip over 0.5 s, N/m (real parts).
 fn full_dip_stiffness(tire: &TireFile, freqs: &[f64]) -> Vec<f64> {
-    let params = FullParams::from_tire(tire, REFERENCE_SEGMENTS).unwrap();
-    let opts = ModelOptions {
-        friction: false,
-        ..ModelOptions::default()
-    };
-    let mut model = FullModel::new(params, opts).unwrap();
-    let prep = cleat::prepare(&mut model, Surface::Flat, PRELOAD).unwrap();
-    let mut s = prep.state;
+    let (mut model, mut s, _) =
+        cleat::frictionless_standing(tire, REFERENCE_SEGMENTS, PRELOAD).unwrap();
     s.t = 0.0;
     let road = Road {
         surface: Surface::Flat,
@@ -234,15 +228,8 @@ fn the_full_model_linearised_about_its_loaded_state_gives_its_own_vertical_dynam
     let tire = TireFile::load_or_default(None).unwrap();
     let freqs = [10.0, 50.0, 100.0, 150.0, 200.0];
     let stepped = full_dip_stiffness(&tire, &freqs);
-    let params = FullParams::from_tire(&tire, REFERENCE_SEGMENTS).unwrap();
-    let opts = ModelOptions {
-        friction: false,
-        ..ModelOptions::default()
-    };
-    let mut model = FullModel::new(params, opts).unwrap();
-    let loaded = cleat::prepare(&mut model, Surface::Flat, PRELOAD)
-        .unwrap()
-        .state;
+    let (mut model, loaded, circle) =
+        cleat::frictionless_standing(&tire, REFERENCE_SEGMENTS, PRELOAD).unwrap();
     let (contact, k_node) = linear::flat_contact_springs(&model, &loaded);
     assert!(contact.len() > 5, "{} nodes in contact", contact.len());
     let lin = linear::linearise_about(&mut model, &loaded);
@@ -256,11 +243,6 @@ fn the_full_model_linearised_about_its_loaded_state_gives_its_own_vertical_dynam
             100.0 * rel
         );
     }
-    let circle = {
-        let mut c = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
-        c.theta = loaded.theta;
-        c
-    };
     let (k_loaded, _) = lin.dip_response(&contact, k_node, 0.0).unwrap();
     let lin_c = linear::linearise_about(&mut model, &circle);
     let (k_circle, _) = lin_c.dip_response(&contact, k_node, 0.0).unwrap();

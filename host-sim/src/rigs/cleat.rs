@@ -10,11 +10,13 @@ use super::settle;
 use crate::cli::{CleatArgs, CleatProfileArg};
 use crate::error::{Error, Result};
 use crate::full::{
-    Cleat, CleatShape, Control, FullModel, ModelOptions, Road, Spin, Spindle, State, Surface,
+    Cleat, CleatShape, Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, State,
+    Surface,
 };
 use crate::output::{Out, Table};
 use crate::plot::{self, Chart, Series, Style};
 use crate::signal::{self, Peak, Rotation, Window};
+use crate::tire_file::TireFile;
 use crate::units::{self, Dimension};
 use ringtire::rigid_ring::RigidRing;
 use serde_json::{Value, json};
@@ -101,6 +103,30 @@ pub fn prepare(model: &mut FullModel, surface: Surface, preload: f64) -> Result<
         footprint_stiffness: o.stick_shear_stiffness,
         load: o.fz,
     })
+}
+
+/// A frictionless full model of `tire` at `segments` belt segments, standing (rim held, no
+/// spin) under `preload` (N) on the flat road, and the unloaded circle at the same rim
+/// position and spin angle: the two states the dip-response studies linearise about
+/// (`full::linear`, the `footprint_response` example, the `spindle_kick` test).
+///
+/// # Errors
+/// A bad tire file, an impossible preload or divergence.
+pub fn frictionless_standing(
+    tire: &TireFile,
+    segments: usize,
+    preload: f64,
+) -> Result<(FullModel, State, State)> {
+    let params = FullParams::from_tire(tire, segments)?;
+    let opts = ModelOptions {
+        friction: false,
+        ..ModelOptions::default()
+    };
+    let mut model = FullModel::new(params, opts)?;
+    let loaded = prepare(&mut model, Surface::Flat, preload)?.state;
+    let mut circle = model.initial_state(loaded.center, [0.0, 0.0], 0.0);
+    circle.theta = loaded.theta;
+    Ok((model, loaded, circle))
 }
 
 /// Runs one speed (m/s) over the cleat.
