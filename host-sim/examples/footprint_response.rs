@@ -35,7 +35,9 @@
 //!    displacement field's Fourier orders n >= 2, orthogonal to the rigid translations and
 //!    rotation) scaled by 0.01 and by 3, and the same shares under two static loads: the rim's
 //!    dip, and a uniform vertical force on every node with the rim held (the loading a belt's
-//!    vertical vibration puts on it).
+//!    vertical vibration puts on it). Also for the circle's stiffness with the belt chain's
+//!    axial term taken at the loaded shape over the contact patch only. For the reduced model,
+//!    the same two static loads, its elements' radial loads as shares of their mean.
 //!
 //! Run: `cargo run --release -p ringtire-host-sim --example footprint_response [PRELOAD_N]`.
 //! The README ("What is left of the excursions") quotes its output.
@@ -320,10 +322,11 @@ fn modal_dip(
 }
 
 /// Section 5 (module docs): the vertical mode's and two static loads' tread spring loads on
-/// the nodes in contact, as shares of their mean, for each linearisation in `lins`.
+/// the nodes in contact, as shares of their mean, for each (name, stiffness, linearisation
+/// whose rim and Fz terms go with it) in `lins`.
 fn vertical_mode_shares(
     circle: &FullState,
-    lins: &[(&str, &linear::Linearised)],
+    lins: &[(&str, &DMatrix<f64>, &linear::Linearised)],
     contact: &[usize],
     k_node: f64,
 ) {
@@ -370,8 +373,8 @@ fn vertical_mode_shares(
         }
         println!();
     };
-    for &(name, lin) in lins {
-        let mut k = (&lin.k + lin.k.transpose()) * 0.5;
+    for &(name, k_lin, lin) in lins {
+        let mut k = (k_lin + k_lin.transpose()) * 0.5;
         for &i in contact {
             k[(2 * i + 1, 2 * i + 1)] += k_node;
         }
@@ -398,7 +401,7 @@ fn vertical_mode_shares(
                 &shares(&v),
             );
         }
-        let mut kc = lin.k.clone();
+        let mut kc = k_lin.clone();
         for &i in contact {
             kc[(2 * i + 1, 2 * i + 1)] += k_node;
         }
@@ -414,6 +417,63 @@ fn vertical_mode_shares(
             format!("{name}, static, a uniform force on the belt"),
             &shares(&body),
         );
+    }
+}
+
+/// Section 5 for the reduced model: the elements' radial loads under a static rim dip of
+/// 0.1 mm and under a static uniform force on the belt with the rim held (a constant force on
+/// the belt's vertical translation, the n = 1 mode that a uniform field loads alone, applied as
+/// a velocity increment of its amplitude after every step), as shares of their mean; the tire
+/// standing and frictionless under `preload`, each settled for 2 s.
+fn reduced_static_shares(tire: &TireFile, preload: f64) {
+    const N: usize = DEFAULT_N;
+    const M: usize = DEFAULT_M;
+    let p = params_from_tire(tire).unwrap();
+    let mut su =
+        reduced::ReducedSetup::new(tire.clone(), reduced_host::build(&p, 1e4, N, M).unwrap())
+            .unwrap();
+    let (d, _) = reduced::preload(&mut su, preload).unwrap();
+    let z = su.r0 - d;
+    let c = Coefficients::<f64, N, M>::new(&p, 1e4).unwrap();
+    let settle = |s: &mut State<f64, N, M>, z: f64, kick: f64| {
+        for _ in 0..20_000 {
+            step(
+                &c,
+                s,
+                &Input {
+                    spindle_position: [0.0, z],
+                    spindle_velocity: [0.0, 0.0],
+                    spin: RSpin::Speed(0.0),
+                    friction: 0.0,
+                    road: &FlatRoad as &dyn RoadProfile<f64>,
+                },
+            );
+            s.va[0] += kick;
+        }
+    };
+    let mut s0 = State::<f64, N, M>::rest();
+    settle(&mut s0, z, 0.0);
+    let shares = |s: &State<f64, N, M>| -> Vec<f64> {
+        let d: Vec<f64> = (0..M)
+            .filter(|&j| s0.load[j] != 0.0)
+            .map(|j| s.load[j] - s0.load[j])
+            .collect();
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        d.iter().map(|x| x / mean).collect()
+    };
+    let (mut dip, mut body) = (s0, s0);
+    settle(&mut dip, z - 1e-4, 0.0);
+    settle(&mut body, z, 1e-5);
+    for (name, st) in [
+        ("the rim's dip", &dip),
+        ("a uniform force on the belt", &body),
+    ] {
+        let v = shares(st);
+        print!("{:>52}", format!("reduced, static, {name}"));
+        for x in v.iter().take(v.len().div_ceil(2)) {
+            print!(" {x:6.3}");
+        }
+        println!("  ({} elements)", v.len());
     }
 }
 
@@ -524,10 +584,19 @@ fn main() {
 
     vertical_mode_shares(
         &circle,
-        &[("loaded", &lin_l), ("circle", &lin_c)],
+        &[
+            ("loaded", kl, &lin_l),
+            ("circle", kc, &lin_c),
+            (
+                "circle, axial loaded (patch)",
+                &(kc + (&ax_lp - &ax_cp)),
+                &lin_c,
+            ),
+        ],
         &contact,
         k_node,
     );
+    reduced_static_shares(&tire, preload);
 
     // The footprint's line load at the ringing frequency, per unit Fz.
     for (name, rec) in [("full", &full), ("reduced", &red)] {
