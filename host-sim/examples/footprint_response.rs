@@ -401,30 +401,19 @@ fn vertical_mode_shares(
                 &shares(&v),
             );
         }
-        let mut kc = k_lin.clone();
-        for &i in contact {
-            kc[(2 * i + 1, 2 * i + 1)] += k_node;
-        }
-        let lu = kc.lu();
-        let dip = -lu.solve(&lin.g).expect("regular");
-        let body = DVector::from_iterator(
-            2 * nn,
-            (0..2 * nn).map(|i| -f64::from(u8::from(i % 2 == 1))),
-        );
-        let body = lu.solve(&body).expect("regular");
-        row(format!("{name}, static, the rim's dip"), &shares(&dip));
+        let (dip, body) = lin
+            .static_footprint_shares(k_lin, contact, k_node)
+            .expect("regular");
+        row(format!("{name}, static, the rim's dip"), &dip);
         row(
             format!("{name}, static, a uniform force on the belt"),
-            &shares(&body),
+            &body,
         );
     }
 }
 
-/// Section 5 for the reduced model: the elements' radial loads under a static rim dip of
-/// 0.1 mm and under a static uniform force on the belt with the rim held (a constant force on
-/// the belt's vertical translation, the n = 1 mode that a uniform field loads alone, applied as
-/// a velocity increment of its amplitude after every step), as shares of their mean; the tire
-/// standing and frictionless under `preload`, each settled for 2 s.
+/// Section 5 for the reduced model, standing and frictionless under `preload`
+/// (`rigs::reduced::static_footprint_shares`).
 fn reduced_static_shares(tire: &TireFile, preload: f64) {
     const N: usize = DEFAULT_N;
     const M: usize = DEFAULT_M;
@@ -433,42 +422,12 @@ fn reduced_static_shares(tire: &TireFile, preload: f64) {
         reduced::ReducedSetup::new(tire.clone(), reduced_host::build(&p, 1e4, N, M).unwrap())
             .unwrap();
     let (d, _) = reduced::preload(&mut su, preload).unwrap();
-    let z = su.r0 - d;
     let c = Coefficients::<f64, N, M>::new(&p, 1e4).unwrap();
-    let settle = |s: &mut State<f64, N, M>, z: f64, kick: f64| {
-        for _ in 0..20_000 {
-            step(
-                &c,
-                s,
-                &Input {
-                    spindle_position: [0.0, z],
-                    spindle_velocity: [0.0, 0.0],
-                    spin: RSpin::Speed(0.0),
-                    friction: 0.0,
-                    road: &FlatRoad as &dyn RoadProfile<f64>,
-                },
-            );
-            s.va[0] += kick;
-        }
-    };
-    let mut s0 = State::<f64, N, M>::rest();
-    settle(&mut s0, z, 0.0);
-    let shares = |s: &State<f64, N, M>| -> Vec<f64> {
-        let d: Vec<f64> = (0..M)
-            .filter(|&j| s0.load[j] != 0.0)
-            .map(|j| s.load[j] - s0.load[j])
-            .collect();
-        let mean = d.iter().sum::<f64>() / d.len() as f64;
-        d.iter().map(|x| x / mean).collect()
-    };
-    let (mut dip, mut body) = (s0, s0);
-    settle(&mut dip, z - 1e-4, 0.0);
-    settle(&mut body, z, 1e-5);
-    for (name, st) in [
+    let (dip, body) = reduced::static_footprint_shares(&c, su.r0 - d);
+    for (name, v) in [
         ("the rim's dip", &dip),
         ("a uniform force on the belt", &body),
     ] {
-        let v = shares(st);
         print!("{:>52}", format!("reduced, static, {name}"));
         for x in v.iter().take(v.len().div_ceil(2)) {
             print!(" {x:6.3}");

@@ -11,7 +11,9 @@
     clippy::float_cmp
 )] // test code
 
-use ringtire::reduced::{DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin};
+use ringtire::reduced::{
+    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin,
+};
 use ringtire_host_sim::full::{
     Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, Surface, linear,
 };
@@ -251,4 +253,53 @@ fn the_full_model_linearised_about_its_loaded_state_gives_its_own_vertical_dynam
         k_circle > 1.03 * k_loaded,
         "about the circle {k_circle:.4e} against {k_loaded:.4e} N/m"
     );
+}
+
+/// The centre of `shares` (the mean of the middle two where there is an even number).
+fn centre(shares: &[f64]) -> f64 {
+    let n = shares.len();
+    0.5 * (shares[(n - 1) / 2] + shares[n / 2])
+}
+
+/// The static check of the reduced model's deficit (README, "The vertical mode's shape is set by
+/// the contact patch's inextensibility"): standing and frictionless under 4450 N, the share of
+/// the footprint's load change at its centre under the rim's dip and under a uniform vertical
+/// force on the belt with the rim held, the reduced model against the full model linearised
+/// about its loaded state, within 5 %. Measured (printed with `--nocapture`): 0.482 against
+/// 0.501 (-3.8 %) and 0.518 against 0.433 (+19.8 %). The second fails: the reduced model's
+/// belt takes a load through its own mass as the unloaded circle does (0.537), which is the
+/// cause of its weaker Fz ringing after a cleat. Ignored until that is fixed; run it with
+/// `cargo test --release -p ringtire-conformance --test spindle_kick -- --ignored`.
+#[test]
+#[ignore = "known deficit of the reduced model (README): its footprint shares under a uniform force on the belt are the unloaded circle's"]
+fn the_reduced_footprint_takes_a_uniform_belt_force_as_the_loaded_full_model_does() {
+    let tire = TireFile::load_or_default(None).unwrap();
+    let (mut model, loaded, _) =
+        cleat::frictionless_standing(&tire, REFERENCE_SEGMENTS, PRELOAD).unwrap();
+    let (contact, k_node) = linear::flat_contact_springs(&model, &loaded);
+    let lin = linear::linearise_about(&mut model, &loaded);
+    let (full_dip, full_body) = lin
+        .static_footprint_shares(&lin.k, &contact, k_node)
+        .unwrap();
+    let p = params_from_tire(&tire).unwrap();
+    let mut su = reduced::ReducedSetup::new(
+        tire.clone(),
+        reduced_host::build(&p, 1e4, DEFAULT_N, DEFAULT_M).unwrap(),
+    )
+    .unwrap();
+    let (d, _) = reduced::preload(&mut su, PRELOAD).unwrap();
+    let c = Coefficients::<f64, DEFAULT_N, DEFAULT_M>::new(&p, 1e4).unwrap();
+    let (red_dip, red_body) = reduced::static_footprint_shares(&c, su.r0 - d);
+    for (load, full, red) in [
+        ("the rim's dip", &full_dip, &red_dip),
+        ("a uniform force on the belt", &full_body, &red_body),
+    ] {
+        let (f, r) = (centre(full), centre(red));
+        println!("{load}: centre share {r:.3} reduced, {f:.3} full (loaded linearisation)");
+        assert!(
+            (r / f - 1.0).abs() < 0.05,
+            "{load}: the reduced model's centre share {r:.3} against {f:.3} ({:+.1} %)",
+            100.0 * (r / f - 1.0)
+        );
+    }
 }

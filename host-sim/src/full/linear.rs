@@ -291,6 +291,41 @@ impl Linearised {
     }
 }
 
+/// Shares of their mean, in order: `loads` divided by their mean.
+#[must_use]
+pub fn shares(loads: &[f64]) -> Vec<f64> {
+    let mean = loads.iter().sum::<f64>() / loads.len() as f64;
+    loads.iter().map(|x| x / mean).collect()
+}
+
+impl Linearised {
+    /// The static tread spring loads on the nodes `contact` (each held to the road by a
+    /// vertical spring `k_node`, N/m, as in [`Linearised::dip_response`]) under two loads, as
+    /// shares of their mean ([`shares`]), with the stiffness `k` (this linearisation's, or one
+    /// altered in part): the rim's dip, and a uniform vertical force on every node with the rim
+    /// held (the load that the belt's own vertical vibration puts on it). `None` where the
+    /// system is singular.
+    #[must_use]
+    pub fn static_footprint_shares(
+        &self,
+        k: &DMatrix<f64>,
+        contact: &[usize],
+        k_node: f64,
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let mut am = k.clone();
+        for &i in contact {
+            am[(2 * i + 1, 2 * i + 1)] += k_node;
+        }
+        let n = am.nrows();
+        let lu = am.lu();
+        let dip = -lu.solve(&self.g)?;
+        let down = DVector::from_iterator(n, (0..n).map(|i| if i % 2 == 1 { -1.0 } else { 0.0 }));
+        let body = lu.solve(&down)?;
+        let at = |u: &DVector<f64>| -> Vec<f64> { contact.iter().map(|&i| u[2 * i + 1]).collect() };
+        Some((shares(&at(&dip)), shares(&at(&body))))
+    }
+}
+
 /// The nodes of `s` whose tread reaches a flat road at `z = 0` (below the rim's centre, less
 /// than a tread thickness up), and the tread under each, linearised as a vertical spring:
 /// radial stiffness per area × tread width × the node's share of the belt's length, N/m. For

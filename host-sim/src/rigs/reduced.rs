@@ -14,7 +14,9 @@ use crate::error::{Error, Result};
 use crate::full::{Cleat, CleatShape, Surface};
 use crate::reduced_host::{self, DrumRoad, ReducedModel};
 use crate::tire_file::TireFile;
-use ringtire::reduced::{FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin};
+use ringtire::reduced::{
+    Coefficients, FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin, State, step,
+};
 
 /// The tire and the reduced model a rig runs on.
 pub struct ReducedSetup {
@@ -333,4 +335,51 @@ pub fn cleat_run_on(
         steady: [sx / c, sz / c],
         rolling_radius: speed / (sw / c),
     })
+}
+
+/// The reduced model's static footprint loads under the two loads of
+/// [`crate::full::linear::Linearised::static_footprint_shares`], standing and frictionless with
+/// the spindle at height `z` (m) over a flat road: the elements' radial loads, less those of the
+/// settled state, over the elements that carry one there, as shares of their mean. The rim
+/// dips by 0.1 mm; the uniform force on the belt is a constant force on its vertical
+/// translation (the n = 1 mode, which a uniform field loads alone), applied as an increment
+/// of that mode's velocity after every step. Each state is settled for 2 s on `c`.
+#[must_use]
+pub fn static_footprint_shares<const N: usize, const M: usize>(
+    c: &Coefficients<f64, N, M>,
+    z: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let settle = |s: &mut State<f64, N, M>, z: f64, kick: f64| {
+        for _ in 0..(2.0 / c.dt()).round() as usize {
+            step(
+                c,
+                s,
+                &Input {
+                    spindle_position: [0.0, z],
+                    spindle_velocity: [0.0, 0.0],
+                    spin: Spin::Speed(0.0),
+                    friction: 0.0,
+                    road: &FlatRoad as &dyn RoadProfile<f64>,
+                },
+            );
+            if let Some(v) = s.va.first_mut() {
+                *v += kick;
+            }
+        }
+    };
+    let mut base = State::<f64, N, M>::rest();
+    settle(&mut base, z, 0.0);
+    let change = |s: &State<f64, N, M>| -> Vec<f64> {
+        base.load
+            .iter()
+            .zip(&s.load)
+            .filter(|(b, _)| **b != 0.0)
+            .map(|(b, l)| l - b)
+            .collect()
+    };
+    let (mut dip, mut body) = (base, base);
+    settle(&mut dip, z - 1e-4, 0.0);
+    settle(&mut body, z, 1e-5);
+    let shares = crate::full::linear::shares;
+    (shares(&change(&dip)), shares(&change(&body)))
 }
