@@ -36,8 +36,10 @@
 //!    rotation) scaled by 0.01 and by 3, and the same shares under two static loads: the rim's
 //!    dip, and a uniform vertical force on every node with the rim held (the loading a belt's
 //!    vertical vibration puts on it). Also for the circle's stiffness with the belt chain's
-//!    axial term taken at the loaded shape over the contact patch only. For the reduced model,
-//!    the same two static loads, its elements' radial loads as shares of their mean.
+//!    axial term taken at the loaded shape over the contact patch only. Then the uniform force
+//!    split: on the patch's nodes only, on the nodes outside it, and on those more than 30
+//!    nodes beyond its ends. For the reduced model, the same two static loads, its elements'
+//!    radial loads as shares of their mean.
 //!
 //! Run: `cargo run --release -p ringtire-host-sim --example footprint_response [PRELOAD_N]`.
 //! The README ("What is left of the excursions") quotes its output.
@@ -436,6 +438,50 @@ fn reduced_static_shares(tire: &TireFile, preload: f64) {
     }
 }
 
+/// Section 5, the uniform force split: applied to the nodes of the contact patch only, to those
+/// outside it only, and to those more than 30 nodes beyond its ends; the centre's share and the
+/// end's, for each (name, stiffness, linearisation) in `lins`.
+fn split_force_shares(
+    lins: &[(&str, &DMatrix<f64>, &linear::Linearised)],
+    contact: &[usize],
+    k_node: f64,
+) {
+    let (c0, c1) = (contact[0], contact[contact.len() - 1]);
+    let inside = move |i: usize| i >= c0 && i <= c1;
+    let far = move |i: usize| i + 30 < c0 || i > c1 + 30;
+    println!(
+        "# a uniform vertical force on some of the nodes, rim held: shares at the footprint's centre and end"
+    );
+    for &(name, k_lin, _) in lins {
+        let mut k = k_lin.clone();
+        for &i in contact {
+            k[(2 * i + 1, 2 * i + 1)] += k_node;
+        }
+        let n = k.nrows();
+        let lu = k.lu();
+        let cases: [(&str, &dyn Fn(usize) -> bool); 3] = [
+            ("on the patch's nodes", &inside),
+            ("on the nodes outside the patch", &|i| !inside(i)),
+            ("on the nodes 30 beyond its ends", &far),
+        ];
+        for (case, on) in cases {
+            let f = DVector::from_iterator(
+                n,
+                (0..n).map(|i| if i % 2 == 1 && on(i / 2) { -1.0 } else { 0.0 }),
+            );
+            let u = lu.solve(&f).expect("regular");
+            let loads: Vec<f64> = contact.iter().map(|&i| u[2 * i + 1]).collect();
+            let sh = linear::shares(&loads);
+            println!(
+                "{:>60}  centre {:.3}  end {:.3}",
+                format!("{name}, {case}"),
+                sh[sh.len() / 2],
+                sh[0]
+            );
+        }
+    }
+}
+
 fn main() {
     let preload: f64 = std::env::args()
         .nth(1)
@@ -541,20 +587,14 @@ fn main() {
         println!();
     }
 
-    vertical_mode_shares(
-        &circle,
-        &[
-            ("loaded", kl, &lin_l),
-            ("circle", kc, &lin_c),
-            (
-                "circle, axial loaded (patch)",
-                &(kc + (&ax_lp - &ax_cp)),
-                &lin_c,
-            ),
-        ],
-        &contact,
-        k_node,
-    );
+    let k_patch = kc + (&ax_lp - &ax_cp);
+    let shape_cases = [
+        ("loaded", kl, &lin_l),
+        ("circle", kc, &lin_c),
+        ("circle, axial loaded (patch)", &k_patch, &lin_c),
+    ];
+    vertical_mode_shares(&circle, &shape_cases, &contact, k_node);
+    split_force_shares(&shape_cases, &contact, k_node);
     reduced_static_shares(&tire, preload);
 
     // The footprint's line load at the ringing frequency, per unit Fz.
