@@ -24,7 +24,10 @@
 //!    cos/sin pairs), the stiffness projected on it, and the static residual flexibility
 //!    `K⁻¹ − Φ(ΦᵀKΦ)⁻¹Φᵀ` for the rest, the nodes in contact on the same springs. The basis is
 //!    the lowest modes of the unloaded circle (with the circle's stiffness: the reduced model's
-//!    structure; and with the loaded state's) or of the loaded structure itself.
+//!    structure; and with the loaded state's) or of the loaded structure itself. Then the
+//!    circle's modes with the circle's stiffness whose axial term is taken at the loaded shape
+//!    over the contact patch ("patch K"), and the circle's modes enriched with the vertical
+//!    displacement of each node in contact ("+ patch z"), with either stiffness.
 //! 4. The radial line load along the footprint at the loaded vertical mode's frequency, per
 //!    unit Fz, both models (by reciprocity, how strongly a road input at each point of the
 //!    footprint excites the mode that rings after a cleat).
@@ -563,10 +566,24 @@ fn main() {
     // Modal models of the linearised full model.
     let (phi_c, top_c) = lowest_modes(kc, lin_l.mass, MODAL_BASIS);
     let (phi_l, top_l) = lowest_modes(kl, lin_l.mass, MODAL_BASIS);
+    // The circle's modes with the contact nodes' own vertical displacements added to the
+    // basis (orthonormalised), and the circle's stiffness with the axial term loaded over the
+    // contact patch.
+    let k_patch = kc + (&ax_lp - &ax_cp);
+    let mut cols: Vec<DVector<f64>> = phi_c.column_iter().map(|c| c.into_owned()).collect();
+    for &i in &contact {
+        let mut e = DVector::zeros(2 * nn);
+        e[2 * i + 1] = 1.0;
+        cols.push(e);
+    }
+    let phi_cz = DMatrix::from_columns(&cols).qr().q();
     let modal_cases = [
         ("circle modes, circle K", kc, &phi_c, &lin_c),
         ("circle modes, loaded K", kl, &phi_c, &lin_l),
         ("loaded modes, loaded K", kl, &phi_l, &lin_l),
+        ("circle modes, patch K", &k_patch, &phi_c, &lin_c),
+        ("circle modes + patch z, circle K", kc, &phi_cz, &lin_c),
+        ("circle modes + patch z, patch K", &k_patch, &phi_cz, &lin_c),
     ];
     println!(
         "# modal models, {MODAL_BASIS} modes (to {top_c:.0} Hz on the circle, {top_l:.0} Hz \
@@ -587,7 +604,6 @@ fn main() {
         println!();
     }
 
-    let k_patch = kc + (&ax_lp - &ax_cp);
     let shape_cases = [
         ("loaded", kl, &lin_l),
         ("circle", kc, &lin_c),
