@@ -50,12 +50,11 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use ringtire::reduced::{
-    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
+    DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
 };
 use ringtire_host_sim::full::{
     Control, FullModel, Road, Spin, Spindle, State as FullState, Surface, linear,
 };
-use ringtire_host_sim::reduced_host::{self, params_from_tire};
 use ringtire_host_sim::rigs::{cleat, reduced};
 use ringtire_host_sim::tire_file::TireFile;
 use std::f64::consts::{PI, TAU};
@@ -200,13 +199,7 @@ fn full_run(tire: &TireFile, preload: f64) -> Record {
 fn reduced_run(tire: &TireFile, preload: f64) -> Record {
     const N: usize = DEFAULT_N;
     const M: usize = DEFAULT_M;
-    let p = params_from_tire(tire).unwrap();
-    let mut su =
-        reduced::ReducedSetup::new(tire.clone(), reduced_host::build(&p, 1e4, N, M).unwrap())
-            .unwrap();
-    let (d, _) = reduced::preload(&mut su, preload).unwrap();
-    let z = su.r0 - d;
-    let c = Coefficients::<f64, N, M>::new(&p, 1e4).unwrap();
+    let (p, c, z) = reduced::standing_default(tire, preload).unwrap();
     let mut s = State::<f64, N, M>::rest();
     let (a, r) = (p.footprint_half_angle, p.belt_radius);
     let dphi = 2.0 * a / (M - 1) as f64;
@@ -420,15 +413,8 @@ fn vertical_mode_shares(
 /// Section 5 for the reduced model, standing and frictionless under `preload`
 /// (`rigs::reduced::static_footprint_shares`).
 fn reduced_static_shares(tire: &TireFile, preload: f64) {
-    const N: usize = DEFAULT_N;
-    const M: usize = DEFAULT_M;
-    let p = params_from_tire(tire).unwrap();
-    let mut su =
-        reduced::ReducedSetup::new(tire.clone(), reduced_host::build(&p, 1e4, N, M).unwrap())
-            .unwrap();
-    let (d, _) = reduced::preload(&mut su, preload).unwrap();
-    let c = Coefficients::<f64, N, M>::new(&p, 1e4).unwrap();
-    let (dip, body) = reduced::static_footprint_shares(&c, su.r0 - d);
+    let (_, c, z) = reduced::standing_default(tire, preload).unwrap();
+    let (dip, body) = reduced::static_footprint_shares(&c, z);
     for (name, v) in [
         ("the rim's dip", &dip),
         ("a uniform force on the belt", &body),

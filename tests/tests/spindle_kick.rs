@@ -11,9 +11,7 @@
     clippy::float_cmp
 )] // test code
 
-use ringtire::reduced::{
-    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin,
-};
+use ringtire::reduced::{DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin};
 use ringtire_host_sim::full::{
     Control, FullModel, FullParams, ModelOptions, Road, Spin, Spindle, Surface, linear,
 };
@@ -281,15 +279,8 @@ fn the_reduced_footprint_takes_a_uniform_belt_force_as_the_loaded_full_model_doe
     let (full_dip, full_body) = lin
         .static_footprint_shares(&lin.k, &contact, k_node)
         .unwrap();
-    let p = params_from_tire(&tire).unwrap();
-    let mut su = reduced::ReducedSetup::new(
-        tire.clone(),
-        reduced_host::build(&p, 1e4, DEFAULT_N, DEFAULT_M).unwrap(),
-    )
-    .unwrap();
-    let (d, _) = reduced::preload(&mut su, PRELOAD).unwrap();
-    let c = Coefficients::<f64, DEFAULT_N, DEFAULT_M>::new(&p, 1e4).unwrap();
-    let (red_dip, red_body) = reduced::static_footprint_shares(&c, su.r0 - d);
+    let (_, c, z) = reduced::standing_default(&tire, PRELOAD).unwrap();
+    let (red_dip, red_body) = reduced::static_footprint_shares(&c, z);
     for (load, full, red) in [
         ("the rim's dip", &full_dip, &red_dip),
         ("a uniform force on the belt", &full_body, &red_body),

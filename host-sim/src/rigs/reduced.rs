@@ -15,7 +15,8 @@ use crate::full::{Cleat, CleatShape, Surface};
 use crate::reduced_host::{self, DrumRoad, ReducedModel};
 use crate::tire_file::TireFile;
 use ringtire::reduced::{
-    Coefficients, FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin, State, step,
+    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin,
+    State, TireParams, step,
 };
 
 /// The tire and the reduced model a rig runs on.
@@ -335,6 +336,24 @@ pub fn cleat_run_on(
         steady: [sx / c, sz / c],
         rolling_radius: speed / (sw / c),
     })
+}
+
+/// The reduced model of `tire` at the default size (f64, 10 kHz), its parameters, and the
+/// spindle's height (m) above a flat road at which it carries `load` (N) standing: where the
+/// footprint studies start (the `footprint_response` example, the `spindle_kick` test).
+///
+/// # Errors
+/// A bad tire file, or an impossible load.
+pub fn standing_default(
+    tire: &TireFile,
+    load: f64,
+) -> Result<(TireParams, Coefficients<f64, DEFAULT_N, DEFAULT_M>, f64)> {
+    let p = reduced_host::params_from_tire(tire)?;
+    let model = reduced_host::build(&p, 1e4, DEFAULT_N, DEFAULT_M)?;
+    let mut su = ReducedSetup::new(tire.clone(), model)?;
+    let (d, _) = preload(&mut su, load)?;
+    let c = Coefficients::new(&p, 1e4).map_err(|e| Error::Model(format!("reduced model: {e}")))?;
+    Ok((p, c, su.r0 - d))
 }
 
 /// The reduced model's static footprint loads under the two loads of
