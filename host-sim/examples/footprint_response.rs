@@ -372,10 +372,7 @@ fn vertical_mode_shares(
         println!();
     };
     for &(name, k_lin, lin) in lins {
-        let mut k = (k_lin + k_lin.transpose()) * 0.5;
-        for &i in contact {
-            k[(2 * i + 1, 2 * i + 1)] += k_node;
-        }
+        let k = linear::with_contact_springs(&((k_lin + k_lin.transpose()) * 0.5), contact, k_node);
         for alpha in [1.0f64, 0.01, 3.0] {
             // M^(−1/2) for M = m·(I − (1 − α)Q), Q a projector.
             let mh = (&eye - &q + &q * (1.0 / alpha.sqrt())) * (1.0 / lin.mass.sqrt());
@@ -442,10 +439,7 @@ fn split_force_shares(
         "# a uniform vertical force on some of the nodes, rim held: shares at the footprint's centre and end"
     );
     for &(name, k_lin, _) in lins {
-        let mut k = k_lin.clone();
-        for &i in contact {
-            k[(2 * i + 1, 2 * i + 1)] += k_node;
-        }
+        let k = linear::with_contact_springs(k_lin, contact, k_node);
         let n = k.nrows();
         let lu = k.lu();
         let cases: [(&str, &dyn Fn(usize) -> bool); 3] = [

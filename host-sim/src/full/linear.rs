@@ -250,6 +250,24 @@ pub fn linearise_about(model: &mut FullModel, s: &State) -> Linearised {
     }
 }
 
+/// `k` with a vertical spring `k_node` (N/m) from each node of `contact` to the road (the
+/// tread, linearised, as [`flat_contact_springs`] gives it).
+#[must_use]
+pub fn with_contact_springs(k: &DMatrix<f64>, contact: &[usize], k_node: f64) -> DMatrix<f64> {
+    let mut am = k.clone();
+    for &i in contact {
+        am[(2 * i + 1, 2 * i + 1)] += k_node;
+    }
+    am
+}
+
+/// Shares of their mean, in order: `loads` divided by their mean.
+#[must_use]
+pub fn shares(loads: &[f64]) -> Vec<f64> {
+    let mean = loads.iter().sum::<f64>() / loads.len() as f64;
+    loads.iter().map(|x| x / mean).collect()
+}
+
 impl Linearised {
     /// The undamped harmonic response to the rim moving down by a unit amplitude at `f_hz`,
     /// with the nodes `contact` each held to the road by a vertical spring `k_node` (N/m; the
@@ -276,10 +294,7 @@ impl Linearised {
         k_node: f64,
         f_hz: f64,
     ) -> Option<(f64, DVector<f64>)> {
-        let mut am = k.clone();
-        for &i in contact {
-            am[(2 * i + 1, 2 * i + 1)] += k_node;
-        }
+        let mut am = with_contact_springs(k, contact, k_node);
         let w2 = (std::f64::consts::TAU * f_hz).powi(2);
         for i in 0..am.nrows() {
             am[(i, i)] -= w2 * self.mass;
@@ -289,16 +304,7 @@ impl Linearised {
         let fz = self.a.dot(&u) - self.b;
         Some((fz, u))
     }
-}
 
-/// Shares of their mean, in order: `loads` divided by their mean.
-#[must_use]
-pub fn shares(loads: &[f64]) -> Vec<f64> {
-    let mean = loads.iter().sum::<f64>() / loads.len() as f64;
-    loads.iter().map(|x| x / mean).collect()
-}
-
-impl Linearised {
     /// The static tread spring loads on the nodes `contact` (each held to the road by a
     /// vertical spring `k_node`, N/m, as in [`Linearised::dip_response`]) under two loads, as
     /// shares of their mean ([`shares`]), with the stiffness `k` (this linearisation's, or one
@@ -312,10 +318,7 @@ impl Linearised {
         contact: &[usize],
         k_node: f64,
     ) -> Option<(Vec<f64>, Vec<f64>)> {
-        let mut am = k.clone();
-        for &i in contact {
-            am[(2 * i + 1, 2 * i + 1)] += k_node;
-        }
+        let am = with_contact_springs(k, contact, k_node);
         let n = am.nrows();
         let lu = am.lu();
         let dip = -lu.solve(&self.g)?;
