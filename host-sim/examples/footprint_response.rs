@@ -329,11 +329,6 @@ fn vertical_mode_shares(
     k_node: f64,
 ) {
     let nn = circle.pos.len();
-    let shares = |u: &DVector<f64>| -> Vec<f64> {
-        let f: Vec<f64> = contact.iter().map(|&i| u[2 * i + 1]).collect();
-        let mean = f.iter().sum::<f64>() / f.len() as f64;
-        f.iter().map(|x| x / mean).collect()
-    };
     // The tangential field's orders n >= 2: Q = T (I − F Fᵀ) Tᵀ, with T the nodes' tangents
     // (the circle's) and F the orthonormal n = 0, 1 patterns.
     let er: Vec<[f64; 2]> = circle
@@ -393,7 +388,7 @@ fn vertical_mode_shares(
             let (_, hz, v) = best.expect("a mode below 100 Hz");
             row(
                 format!("{name}, mode at {hz:.1} Hz, deforming tangential inertia x{alpha}"),
-                &shares(&v),
+                &linear::contact_shares(&v, contact),
             );
         }
         let (dip, body) = lin
@@ -453,8 +448,7 @@ fn split_force_shares(
                 (0..n).map(|i| if i % 2 == 1 && on(i / 2) { -1.0 } else { 0.0 }),
             );
             let u = lu.solve(&f).expect("regular");
-            let loads: Vec<f64> = contact.iter().map(|&i| u[2 * i + 1]).collect();
-            let sh = linear::shares(&loads);
+            let sh = linear::contact_shares(&u, contact);
             println!(
                 "{:>60}  centre {:.3}  end {:.3}",
                 format!("{name}, {case}"),

@@ -268,6 +268,13 @@ pub fn shares(loads: &[f64]) -> Vec<f64> {
     loads.iter().map(|x| x / mean).collect()
 }
 
+/// The vertical displacements `u` (node-major) of the nodes `contact`, as [`shares`]: with the
+/// nodes on equal tread springs, the shares of their tread loads.
+#[must_use]
+pub fn contact_shares(u: &DVector<f64>, contact: &[usize]) -> Vec<f64> {
+    shares(&contact.iter().map(|&i| u[2 * i + 1]).collect::<Vec<_>>())
+}
+
 impl Linearised {
     /// The undamped harmonic response to the rim moving down by a unit amplitude at `f_hz`,
     /// with the nodes `contact` each held to the road by a vertical spring `k_node` (N/m; the
@@ -307,7 +314,7 @@ impl Linearised {
 
     /// The static tread spring loads on the nodes `contact` (each held to the road by a
     /// vertical spring `k_node`, N/m, as in [`Linearised::dip_response`]) under two loads, as
-    /// shares of their mean ([`shares`]), with the stiffness `k` (this linearisation's, or one
+    /// shares of their mean ([`contact_shares`]), with the stiffness `k` (this linearisation's, or one
     /// altered in part): the rim's dip, and a uniform vertical force on every node with the rim
     /// held (the load that the belt's own vertical vibration puts on it). `None` where the
     /// system is singular.
@@ -324,8 +331,10 @@ impl Linearised {
         let dip = -lu.solve(&self.g)?;
         let down = DVector::from_iterator(n, (0..n).map(|i| if i % 2 == 1 { -1.0 } else { 0.0 }));
         let body = lu.solve(&down)?;
-        let at = |u: &DVector<f64>| -> Vec<f64> { contact.iter().map(|&i| u[2 * i + 1]).collect() };
-        Some((shares(&at(&dip)), shares(&at(&body))))
+        Some((
+            contact_shares(&dip, contact),
+            contact_shares(&body, contact),
+        ))
     }
 }
 
