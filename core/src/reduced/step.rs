@@ -855,15 +855,14 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     for r in rate.get(b0..b1).unwrap_or(&[]) {
         total += *r;
     }
-    for (q, set) in s
-        .length_term
-        .iter_mut()
-        .zip(s.length_term_set.iter_mut())
-        .take(b0)
-    {
-        (*q, *set) = (T::ZERO, false);
-    }
-    if let (Some(q), Some(set)) = (s.length_term.get_mut(b1..), s.length_term_set.get_mut(b1..)) {
+    // The elements beyond the bent belt at either side keep no length term.
+    for ends in [0..b0, b1..M] {
+        let (Some(q), Some(set)) = (
+            s.length_term.get_mut(ends.clone()),
+            s.length_term_set.get_mut(ends),
+        ) else {
+            continue;
+        };
         for (q, set) in q.iter_mut().zip(set) {
             (*q, *set) = (T::ZERO, false);
         }
@@ -889,8 +888,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     // Only the elements from j0 to j1 can carry a load or keep their shear.
     s.load = [T::ZERO; M];
-    for (j, u) in s.shear.iter_mut().enumerate() {
-        if j < j0 || j >= j1 {
+    for ends in [0..j0, j1..M] {
+        for u in s.shear.get_mut(ends).unwrap_or(&mut []) {
             *u = T::ZERO;
         }
     }
