@@ -79,6 +79,9 @@ impl RoadProfile<f64> for PeriodicCleat {
     fn max_height(&self) -> f64 {
         0.01
     }
+    fn stands_still(&self) -> bool {
+        true
+    }
 }
 
 /// Results of one core. An overrun skips the deadlines that passed meanwhile, so the start

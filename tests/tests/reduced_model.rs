@@ -488,6 +488,57 @@ fn load_deflection_follows_the_full_model() {
     assert_eq!(checked, 13);
 }
 
+/// A profile that answers everything as the one it wraps except `stands_still`, left at the
+/// trait's default (`false`): the step then asks it for the surface velocity at every element.
+struct Unsaid<'a>(ringtire::reduced::SampledRoad<'a, f64>);
+
+impl RoadProfile<f64> for Unsaid<'_> {
+    fn height(&self, x: f64) -> f64 {
+        self.0.height(x)
+    }
+    fn flat_over(&self, x0: f64, x1: f64) -> bool {
+        self.0.flat_over(x0, x1)
+    }
+    fn max_height(&self) -> f64 {
+        self.0.max_height()
+    }
+}
+
+/// A road that says it stands still (`SampledRoad`, `FlatRoad`) lets the step skip asking it
+/// for the surface velocity; the result must be the same bits as asking (a zero velocity is
+/// subtracted). Rolling at 30 km/h over a 10 mm semicircular cleat, with sliding: every output
+/// of every step bit for bit.
+#[test]
+fn a_road_that_says_it_stands_still_gives_the_same_bits_as_asking_it() {
+    let (dx, radius, at) = (2.5e-4, 0.01, 0.5);
+    let heights: Vec<f64> = (0..=80)
+        .map(|i| {
+            let x = -radius + dx * f64::from(i);
+            (radius * radius - x * x).max(0.0).sqrt()
+        })
+        .collect();
+    let road = ringtire::reduced::SampledRoad::new(at - radius, dx, &heights).unwrap();
+    assert!(road.stands_still() && RoadProfile::<f64>::stands_still(&FlatRoad));
+    let unsaid = Unsaid(road);
+    assert!(!unsaid.stands_still());
+    let bits = |o: &Output<f64>| {
+        [o.fx, o.fz, o.my, o.contact_length, o.rolling_radius, o.spin].map(f64::to_bits)
+    };
+    let (mut said, mut asked) = (Vec::new(), Vec::new());
+    roll_on(&road, 9_000, |_, _, o| said.push((bits(o), o.flags)));
+    roll_on(&unsaid, 9_000, |_, _, o| asked.push((bits(o), o.flags)));
+    let sliding = said.iter().filter(|(_, f)| f.has(Flags::SLIDING)).count();
+    let in_contact = said.iter().filter(|(_, f)| f.has(Flags::CONTACT)).count();
+    assert!(
+        sliding > 0 && in_contact > 8_000,
+        "{sliding} sliding, {in_contact} in contact"
+    );
+    assert_eq!(said.len(), asked.len());
+    for (i, (a, b)) in said.iter().zip(&asked).enumerate() {
+        assert_eq!(a, b, "step {i}");
+    }
+}
+
 /// A road whose surface runs at `speed` toward −x (a belt rig, or a drum of infinite radius)
 /// under a standing spindle, carrying `profile` with it: the profile is moved to start at
 /// `start − speed·t` before each step.

@@ -22,6 +22,13 @@ pub trait RoadProfile<T: Float> {
     fn surface_velocity(&self, _x: T, _z: T) -> [T; 2] {
         [T::ZERO; 2]
     }
+    /// Whether `surface_velocity` is zero everywhere, so that the contact need not ask it at
+    /// each element (the same result: it subtracts zero). The default answers `false`, which is
+    /// always correct; a road that stands still may answer `true` to save the calls.
+    #[inline]
+    fn stands_still(&self) -> bool {
+        false
+    }
 }
 
 /// The plane z = 0.
@@ -40,6 +47,10 @@ impl<T: Float> RoadProfile<T> for FlatRoad {
     #[inline]
     fn max_height(&self) -> T {
         T::ZERO
+    }
+    #[inline]
+    fn stands_still(&self) -> bool {
+        true
     }
 }
 
@@ -103,5 +114,8 @@ impl<T: Float> RoadProfile<T> for SampledRoad<'_, T> {
     }
     fn max_height(&self) -> T {
         self.max
+    }
+    fn stands_still(&self) -> bool {
+        true
     }
 }

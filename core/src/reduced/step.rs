@@ -538,6 +538,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // rounded μ is never below it.
     let mu_least = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio).min(T::ZERO));
     let road_top = input.road.max_height();
+    let road_moves = !input.road.stands_still();
     // The elements that cannot reach the road are found before any sums over the modes: with
     // |w| <= bw and |v| <= bv (the sums of the modes' |amplitudes|), element j's belt point lies
     // at least at pc_z + R·er_z − bw·|er_z| − bv·|er_x|, and its rays start at most half an
@@ -913,11 +914,15 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // Relative to the road's surface where the element's ray meets it: its mean
         // compression along the belt normal from the belt point (zero on a road that stands
         // still, which leaves these sums' bits as they are: x − 0 is x; the point is then not
-        // computed).
-        let px = pc[0] + rw * er[0] + vj[j] * et[0];
-        let road_vel = input
-            .road
-            .surface_velocity(px + dist * nrm[0], pz + dist * nrm[1]);
+        // computed, and the road not asked).
+        let road_vel = if road_moves {
+            let px = pc[0] + rw * er[0] + vj[j] * et[0];
+            input
+                .road
+                .surface_velocity(px + dist * nrm[0], pz + dist * nrm[1])
+        } else {
+            [T::ZERO; 2]
+        };
         let vel = [
             vc[0] + vr * er[0] + vt * et[0] - road_vel[0],
             vc[1] + vr * er[1] + vt * et[1] - road_vel[1],
