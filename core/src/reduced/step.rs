@@ -539,11 +539,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let mu_least = mu_s * (c.mu_ratio + (T::ONE - c.mu_ratio).min(T::ZERO));
     let road_top = input.road.max_height();
     let road_moves = !input.road.stands_still();
-    // The elements that cannot reach the road are found before any sums over the modes: with
-    // |w| <= bw and |v| <= bv (the sums of the modes' |amplitudes|), element j's belt point lies
-    // at least at pc_z + R·er_z − bw·|er_z| − bv·|er_x|, and its rays start at most half an
-    // element's arc × |er_x| lower still. Those that stay above the road's highest point by
-    // more than the tread are the two ends of the window; they keep no shear.
+    // The elements that cannot reach the road are found before any sums over the modes. The
+    // n = 1 pair is the belt's rigid translation by (b₁, a₁) (x, z), the same at every element,
+    // and is taken exactly; with |w| <= bw and |v| <= bv for the flexible modes n >= 2 and the
+    // residual (the sums of their |amplitudes|), element j's belt point lies at least at pc_z +
+    // a₁ + R·er_z − bw·|er_z| − bv·|er_x| (the uniform shrink only lifts it), and its rays start
+    // at most half an element's arc × |er_x| lower still. Those that stay above the road's
+    // highest point by more than the tread are the two ends of the window; they keep no shear.
     // The residual flexibility moves element j by Σ_k C(|j − k|Δφ)·F_k from the previous
     // step's loads, at most res_max·Σ|F_k|.
     let mut load_abs = T::ZERO;
@@ -551,16 +553,22 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         load_abs += f.abs();
     }
     let (mut bw, mut bv) = (c.res_max * load_abs, T::ZERO);
-    for k in 0..N {
+    for k in 1..N {
         let m = ra[k].abs() + rb[k].abs();
         bw += m;
         bv += m * c.inv_n[k];
     }
+    let lift = s.a.first().copied().unwrap_or(T::ZERO);
+    // |v| over all the modes, the translation's included, for the check on the modal position
+    // below.
+    let bv_all =
+        bv + ra.first().map_or(T::ZERO, |a| a.abs()) + rb.first().map_or(T::ZERO, |b| b.abs());
     let half_arc = c.arc * T::from_f64(0.5);
     let rotated = |e: [T; 2]| [e[0] * cd + e[1] * sd, e[1] * cd - e[0] * sd];
     let may_reach = |e: [T; 2]| {
         let er = rotated(e);
-        pc[1] + r * er[1] - bw * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread <= road_top
+        pc[1] + lift + r * er[1] - bw * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread
+            <= road_top
     };
     let (j0, j1) = reach_range::<M>(0, M, |j| c.er.get(j).is_some_and(|e| may_reach(*e)));
     // (Clamped here too, so that the compiler sees every index below M.)
@@ -608,7 +616,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let may_touch = |j: usize| {
         let er = rotated(c.er[j]);
         let rw = r + (wj[j] - shrink);
-        pc[1] + rw * er[1] - res_bound * er[1].abs() - (bv + half_arc) * er[0].abs() - c.tread
+        pc[1] + rw * er[1] - res_bound * er[1].abs() - (bv_all + half_arc) * er[0].abs() - c.tread
             <= road_top
     };
     let (j0, j1) = reach_range::<M>(j0, j1, may_touch);
