@@ -558,11 +558,13 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         bw += m;
         bv += m * c.inv_n[k];
     }
-    let lift = s.a.first().copied().unwrap_or(T::ZERO);
+    let lift = if N > 0 { s.a[0] } else { T::ZERO };
     // |v| over all the modes, the translation's included, for the check on the modal position
     // below.
-    let bv_all =
-        bv + ra.first().map_or(T::ZERO, |a| a.abs()) + rb.first().map_or(T::ZERO, |b| b.abs());
+    let mut bv_all = T::ZERO;
+    for k in 0..N {
+        bv_all += (ra[k].abs() + rb[k].abs()) * c.inv_n[k];
+    }
     let half_arc = c.arc * T::from_f64(0.5);
     let rotated = |e: [T; 2]| [e[0] * cd + e[1] * sd, e[1] * cd - e[0] * sd];
     let may_reach = |e: [T; 2]| {
