@@ -118,6 +118,10 @@ fn steady_rolling_on_a_flat_road_is_steady() {
         }
     });
     // 2 s at 8.33 m/s over a pitch of about 6 mm: some 2,800 relabellings.
+    eprintln!(
+        "{relabelled} relabellings; Fz {lo:.3}..{hi:.3} N over the last 0.5 s ({:.4} %)",
+        (hi - lo) / lo * 100.0
+    );
     assert!(relabelled > 1_500, "{relabelled}");
     assert!((hi - lo) / lo < 1e-3, "Fz {lo}..{hi}");
 }
@@ -201,7 +205,10 @@ fn flat_road_rays_agree_with_rays_marched_against_the_profile() {
         dx = dx.max((a.fx - b.fx).abs());
         dl = dl.max((a.contact_length - b.contact_length).abs());
     }
-    // Measured: 4.5e-6 of Fz, 0.014 N of Fx, 7 of 9 rays of one element.
+    eprintln!(
+        "flat against marched: Fz {dz:.2e} of it, Fx {dx:.4} N, contact length {:.2} arcs",
+        dl / arc
+    );
     assert!(dz < 1e-4, "Fz differs by {dz} of it");
     assert!(dx < 0.5, "Fx differs by {dx} N");
     assert!(
@@ -488,6 +495,18 @@ fn load_deflection_follows_the_full_model() {
     assert_eq!(checked, 13);
 }
 
+/// Heights of a semicircular cleat of `radius` sampled every `dx` from its front edge to its
+/// rear one (`2·radius/dx` intervals), m.
+fn semicircle(radius: f64, dx: f64) -> Vec<f64> {
+    let intervals = (2.0 * radius / dx).round() as u32;
+    (0..=intervals)
+        .map(|i| {
+            let x = -radius + dx * f64::from(i);
+            (radius * radius - x * x).max(0.0).sqrt()
+        })
+        .collect()
+}
+
 /// A profile that answers everything as the one it wraps except `stands_still`, left at the
 /// trait's default (`false`): the step then asks it for the surface velocity at every element.
 struct Unsaid<'a>(ringtire::reduced::SampledRoad<'a, f64>);
@@ -511,12 +530,7 @@ impl RoadProfile<f64> for Unsaid<'_> {
 #[test]
 fn a_road_that_says_it_stands_still_gives_the_same_bits_as_asking_it() {
     let (dx, radius, at) = (2.5e-4, 0.01, 0.5);
-    let heights: Vec<f64> = (0..=80)
-        .map(|i| {
-            let x = -radius + dx * f64::from(i);
-            (radius * radius - x * x).max(0.0).sqrt()
-        })
-        .collect();
+    let heights = semicircle(radius, dx);
     let road = ringtire::reduced::SampledRoad::new(at - radius, dx, &heights).unwrap();
     assert!(road.stands_still() && RoadProfile::<f64>::stands_still(&FlatRoad));
     let unsaid = Unsaid(road);
@@ -575,12 +589,7 @@ fn a_moving_road_under_a_standing_spindle_rolls_as_the_spindle_over_the_road() {
     let (v, z, dt) = (30.0 / 3.6, r0 - 0.0145, 1e-4);
     // The cleat's centre 5 m ahead of the spindle at the start: it passes at 0.6 s.
     let (dx, radius, ahead) = (2.5e-4, 0.01, 5.0);
-    let heights: Vec<f64> = (0..=80)
-        .map(|i| {
-            let x = -radius + dx * f64::from(i);
-            (radius * radius - x * x).max(0.0).sqrt()
-        })
-        .collect();
+    let heights = semicircle(radius, dx);
     let standing = ringtire::reduced::SampledRoad::new(ahead - radius, dx, &heights).unwrap();
     let mut belt = Treadmill {
         profile: standing,
