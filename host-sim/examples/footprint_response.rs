@@ -74,15 +74,7 @@ const FREQS: [f64; 7] = [0.0, 10.0, 50.0, 100.0, 150.0, 200.0, 250.0];
 
 /// The dip at `t` from its start, m (positive down), and its rate, m/s.
 fn dip(t: f64) -> (f64, f64) {
-    if (0.0..=DURATION).contains(&t) {
-        let w = TAU / DURATION;
-        (
-            0.5 * DEPTH * (1.0 - (w * t).cos()),
-            0.5 * DEPTH * w * (w * t).sin(),
-        )
-    } else {
-        (0.0, 0.0)
-    }
+    cleat::raised_cosine_dip(t, DEPTH, DURATION)
 }
 
 /// A run: sample times (s, from the dip's start), spindle Fz (N), and the radial line load

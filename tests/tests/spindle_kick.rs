@@ -32,15 +32,7 @@ const PRELOAD: f64 = 4450.0;
 /// The dip below the rolling height at time `t` from its start, m (positive down), and its
 /// rate, m/s.
 fn dip(t: f64) -> (f64, f64) {
-    if (0.0..=DURATION).contains(&t) {
-        let w = std::f64::consts::TAU / DURATION;
-        (
-            0.5 * DEPTH * (1.0 - (w * t).cos()),
-            0.5 * DEPTH * w * (w * t).sin(),
-        )
-    } else {
-        (0.0, 0.0)
-    }
+    cleat::raised_cosine_dip(t, DEPTH, DURATION)
 }
 
 /// `(t, Fz)` from 50 ms before the kick, the full model.

@@ -105,6 +105,23 @@ pub fn prepare(model: &mut FullModel, surface: Surface, preload: f64) -> Result<
     })
 }
 
+/// A raised-cosine dip of the spindle below its height, the kick the dip-response studies give
+/// it (the `footprint_response` example, the `spindle_kick` test): `depth·(1 − cos(2πt/T))/2`
+/// at `t` (s) from its start for `0 <= t <= T = duration`, m (positive down), and its rate,
+/// m/s; zero before and after.
+#[must_use]
+pub fn raised_cosine_dip(t: f64, depth: f64, duration: f64) -> (f64, f64) {
+    if (0.0..=duration).contains(&t) {
+        let w = std::f64::consts::TAU / duration;
+        (
+            0.5 * depth * (1.0 - (w * t).cos()),
+            0.5 * depth * w * (w * t).sin(),
+        )
+    } else {
+        (0.0, 0.0)
+    }
+}
+
 /// A frictionless full model of `tire` at `segments` belt segments, standing (rim held, no
 /// spin) under `preload` (N) on the flat road, and the unloaded circle at the same rim
 /// position and spin angle: the two states the dip-response studies linearise about
@@ -760,4 +777,39 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::raised_cosine_dip;
+
+    /// The dip is zero outside its duration, reaches its depth at half of it, and its rate is
+    /// the derivative of its displacement (central differences, against the closed form).
+    #[test]
+    fn the_raised_cosine_dip_and_its_rate() {
+        let (depth, duration) = (3e-4, 3e-3);
+        assert_eq!(raised_cosine_dip(-1e-6, depth, duration), (0.0, 0.0));
+        assert_eq!(
+            raised_cosine_dip(duration + 1e-6, depth, duration),
+            (0.0, 0.0)
+        );
+        let (mid, mid_rate) = raised_cosine_dip(0.5 * duration, depth, duration);
+        assert!(
+            (mid - depth).abs() < 1e-15 && mid_rate.abs() < 1e-12,
+            "{mid} {mid_rate}"
+        );
+        let h = 1e-8;
+        for i in 1..30 {
+            let t = duration * f64::from(i) / 30.0;
+            let numeric = (raised_cosine_dip(t + h, depth, duration).0
+                - raised_cosine_dip(t - h, depth, duration).0)
+                / (2.0 * h);
+            let (_, rate) = raised_cosine_dip(t, depth, duration);
+            assert!(
+                (numeric - rate).abs() < 1e-6 * 0.2,
+                "t {t}: {numeric} against {rate}"
+            );
+        }
+    }
 }
