@@ -346,12 +346,33 @@ fn reach_range<const M: usize>(
 /// Elements whose modal sums are kept in registers over the modes at once.
 const BLOCK: usize = 8;
 
+/// The same for the belt's velocity at the elements (two sums, one with a third product per
+/// term): on 32-bit Arm, whose FPU has 32 single-precision registers and no SIMD, eight
+/// elements' two sums and the table rows do not fit them and spill (measured on the Cortex-M4F:
+/// 2.0 % of the step's instructions); on x86_64 eight are faster (SSE and AVX hold them in a few
+/// vector registers). The sums are the same bits either way: each element is summed in mode
+/// order.
+const VELOCITY_BLOCK: usize = if cfg!(target_arch = "arm") { 4 } else { BLOCK };
+
 /// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
 /// summed from zero in mode order into `out`, which holds zeros. The table rows are read
 /// `BLOCK` elements at a time with the sums held over the modes; a block may reach past
 /// `j0..j1` and fill a few more elements, with the same sums.
 #[inline(always)]
 fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
+    cs: &[[T; M]; N],
+    sn: &[[T; M]; N],
+    j0: usize,
+    j1: usize,
+    out: [&mut [T; M]; K],
+    term: impl Fn(usize, T, T) -> [T; K],
+) {
+    modal_sums_by::<BLOCK, T, N, M, K>(cs, sn, j0, j1, out, term);
+}
+
+/// [`modal_sums`], `BLOCK` elements at a time.
+#[inline(always)]
+fn modal_sums_by<const BLOCK: usize, T: Float, const N: usize, const M: usize, const K: usize>(
     cs: &[[T; M]; N],
     sn: &[[T; M]; N],
     j0: usize,
@@ -691,12 +712,19 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // Their radial and tangential velocity, along the tables' rows.
     let mut wdj = [T::ZERO; M];
     let mut vdj = [T::ZERO; M];
-    modal_sums(&c.cs, &c.sn, j0, j1, [&mut wdj, &mut vdj], |k, cs, sn| {
-        [
-            rva[k] * cs + rvb[k] * sn,
-            (rvb[k] * cs - rva[k] * sn) * c.inv_n[k],
-        ]
-    });
+    modal_sums_by::<VELOCITY_BLOCK, T, N, M, 2>(
+        &c.cs,
+        &c.sn,
+        j0,
+        j1,
+        [&mut wdj, &mut vdj],
+        |k, cs, sn| {
+            [
+                rva[k] * cs + rvb[k] * sn,
+                (rvb[k] * cs - rva[k] * sn) * c.inv_n[k],
+            ]
+        },
+    );
     // The rays' rotations from an element's centre, cos kε and sin kε (k = 1..SUB_HALF), as
     // powers of (cos ε, sin ε), and their arc offsets kε.
     let mut sub_rays = [(T::ONE, T::ZERO, T::ZERO); SUB_HALF];
