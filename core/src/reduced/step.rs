@@ -348,11 +348,12 @@ const BLOCK: usize = 8;
 
 /// The same for the belt's velocity at the elements (two sums, one with a third product per
 /// term): on 32-bit Arm, whose FPU has 32 single-precision registers and no SIMD, eight
-/// elements' two sums and the table rows do not fit them and spill (measured on the Cortex-M4F:
-/// 2.0 % of the step's instructions); on x86_64 eight are faster (SSE and AVX hold them in a few
-/// vector registers). The sums are the same bits either way: each element is summed in mode
-/// order.
-const VELOCITY_BLOCK: usize = if cfg!(target_arch = "arm") { 4 } else { BLOCK };
+/// elements' two sums and the table rows do not fit them and spill. Measured on the
+/// Cortex-M4F (median instructions per step): 72,485 with 8, 71,031 with 4, 71,599 with 5,
+/// 70,032 with 6, 70,477 with 7. On x86_64 eight are faster (SSE and AVX hold them in a few
+/// vector registers; four cost 1.9 % more in f32). The sums are the same bits either way: each
+/// element is summed in mode order.
+const VELOCITY_BLOCK: usize = if cfg!(target_arch = "arm") { 6 } else { BLOCK };
 
 /// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
 /// summed from zero in mode order into `out`, which holds zeros. The table rows are read
