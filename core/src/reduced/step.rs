@@ -582,7 +582,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     let lift = if N > 0 { s.a[0] } else { T::ZERO };
     // |v| over all the modes, the translation's included, for the check on the modal position
-    // below.
+    // below. (A loop of its own: written as `bv` plus the translation's term, the same bound,
+    // the step compiled 1,800 instructions per step worse on the Cortex-M4F.)
     let mut bv_all = T::ZERO;
     for k in 0..N {
         bv_all += (ra[k].abs() + rb[k].abs()) * c.inv_n[k];

@@ -780,7 +780,6 @@ pub fn run(args: &CleatArgs) -> Result<()> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::raised_cosine_dip;
 
