@@ -235,20 +235,6 @@ fn flat_ray_distance<T: Float>(p: [T; 2], tip: [T; 2], len: T) -> Option<T> {
     Some(len * p[1] / (p[1] - tip[1]))
 }
 
-/// The geometry of a contact element this step (with its radial direction and tangential
-/// displacement, which the step has at hand).
-#[derive(Clone, Copy, Default)]
-struct Geometry<T> {
-    /// Radius of the belt point, `R + w`, m.
-    rw: T,
-    /// Height of the belt point, m (ISO 8855 z).
-    pz: T,
-    /// Belt slope `s = w' − v`, m.
-    slope: T,
-    /// Outward belt normal, (x, z).
-    nrm: [T; 2],
-}
-
 /// [`flat_ray_distance`] from the heights alone, without a branch: the distance along a ray
 /// from height `pz` to the tip at height `tz` (`len` long) to the plane z = 0, and whether the
 /// ray reaches it (the distance is meaningless where it does not).
@@ -355,6 +341,64 @@ const BLOCK: usize = 8;
 /// element is summed in mode order.
 const VELOCITY_BLOCK: usize = if cfg!(target_arch = "arm") { 6 } else { BLOCK };
 
+/// Elements per block of the displacement, slope and residual sums in f32 on targets with SIMD
+/// registers (x86_64: SSE holds sixteen f32 sums in four registers per sum). Callgrind
+/// instructions per step at (16, 64), f32 (`reduced_steps`): 26,684 with 8 for all three,
+/// 25,854 with 16 for the two modal sums and 25,279 with the residual's too; the velocity sums
+/// at 16 cost 250 more, and f64 at 16 costs 1,400 to 4,100 more (its registers hold half as
+/// many), so those keep [`BLOCK`] and [`VELOCITY_BLOCK`].
+const WIDE_BLOCK: usize = 16;
+
+/// Whether the displacement, slope and residual sums take [`WIDE_BLOCK`] elements at a time:
+/// in f32, except on 32-bit Arm (whose FPU has no SIMD; see [`VELOCITY_BLOCK`]). The bits are
+/// the same either way, as each element is summed in the same order.
+#[inline(always)]
+const fn wide_blocks<T>() -> bool {
+    core::mem::size_of::<T>() == 4 && !cfg!(target_arch = "arm")
+}
+
+/// The residual flexibility's displacement `wres[j] = Σ_k C((j − k)Δφ)·F_k` and slope
+/// `sres[j] = Σ_k C'·F_k` at the elements `b0..b1` (`b1 <= M`), from the loads `loads` of the
+/// elements `k0..` (N, negative inward), summed in load order. `kern` and `kern_slope` are
+/// the kernels by signed distance d = j − k at `[M + d]` ([`Coefficients::res`] flattened), so
+/// that a block of `B` elements reads one contiguous row per load; a block may reach past
+/// `b0..b1` and fill a few more elements, with the same sums.
+#[inline(always)]
+fn residual_sums<const B: usize, T: Float, const M: usize>(
+    kern: &[T],
+    kern_slope: &[T],
+    loads: &[T],
+    k0: usize,
+    b0: usize,
+    b1: usize,
+    (wres, sres): (&mut [T; M], &mut [T; M]),
+) {
+    let block = B.min(M);
+    let mut j = b0;
+    while j < b1 {
+        let base = j.min(M - block);
+        let (mut acc_w, mut acc_s) = ([T::ZERO; B], [T::ZERO; B]);
+        for (k, &f) in (k0..).zip(loads) {
+            let rows = (M + base - k)..(M + base - k + block);
+            if let (Some(r), Some(rs)) = (kern.get(rows.clone()), kern_slope.get(rows)) {
+                for (((w, sl), r), rs) in acc_w.iter_mut().zip(&mut acc_s).zip(r).zip(rs) {
+                    *w += f * *r;
+                    *sl += f * *rs;
+                }
+            }
+        }
+        if let (Some(w), Some(sl)) = (
+            wres.get_mut(base..base + block),
+            sres.get_mut(base..base + block),
+        ) {
+            for ((w, sl), (aw, asl)) in w.iter_mut().zip(sl).zip(acc_w.iter().zip(&acc_s)) {
+                (*w, *sl) = (*aw, *asl);
+            }
+        }
+        j = base + block;
+    }
+}
+
 /// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
 /// summed from zero in mode order into `out`, which holds zeros. The table rows are read
 /// `BLOCK` elements at a time with the sums held over the modes; a block may reach past
@@ -368,7 +412,11 @@ fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
     out: [&mut [T; M]; K],
     term: impl Fn(usize, T, T) -> [T; K],
 ) {
-    modal_sums_by::<BLOCK, T, N, M, K>(cs, sn, j0, j1, out, term);
+    if wide_blocks::<T>() {
+        modal_sums_by::<WIDE_BLOCK, T, N, M, K>(cs, sn, j0, j1, out, term);
+    } else {
+        modal_sums_by::<BLOCK, T, N, M, K>(cs, sn, j0, j1, out, term);
+    }
 }
 
 /// [`modal_sums`], `BLOCK` elements at a time.
@@ -654,35 +702,16 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // The kernels by signed distance d = j − k at [M + d] (`Coefficients::res`), so that a
         // block of elements reads one contiguous row per load.
         let (kern, kern_slope) = (c.res.as_flattened(), c.res_slope.as_flattened());
-        // BLOCK elements at a time (as in `modal_sums`), the sums held over the loads, from
-        // the first loaded element to the last. (An unloaded one between them adds a zero
-        // product, ±0, which leaves every sum's bits as they are: a sum that starts at +0
-        // never becomes −0.)
+        // The sums held over the loads, from the first loaded element to the last. (An
+        // unloaded one between them adds a zero product, ±0, which leaves every sum's bits as
+        // they are: a sum that starts at +0 never becomes −0.)
         let (k0, k1) = reach_range::<M>(0, M, |k| s.load.get(k).is_some_and(|f| *f != T::ZERO));
         let loads = s.load.get(k0..k1).unwrap_or(&[]);
-        let block = BLOCK.min(M);
-        let mut j = b0;
-        while j < b1 {
-            let base = j.min(M - block);
-            let (mut acc_w, mut acc_s) = ([T::ZERO; BLOCK], [T::ZERO; BLOCK]);
-            for (k, &f) in (k0..).zip(loads) {
-                let rows = (M + base - k)..(M + base - k + block);
-                if let (Some(r), Some(rs)) = (kern.get(rows.clone()), kern_slope.get(rows)) {
-                    for (((w, sl), r), rs) in acc_w.iter_mut().zip(&mut acc_s).zip(r).zip(rs) {
-                        *w += f * *r;
-                        *sl += f * *rs;
-                    }
-                }
-            }
-            if let (Some(w), Some(sl)) = (
-                wres.get_mut(base..base + block),
-                sres.get_mut(base..base + block),
-            ) {
-                for ((w, sl), (aw, asl)) in w.iter_mut().zip(sl).zip(acc_w.iter().zip(&acc_s)) {
-                    (*w, *sl) = (*aw, *asl);
-                }
-            }
-            j = base + block;
+        let out = (&mut wres, &mut sres);
+        if wide_blocks::<T>() {
+            residual_sums::<WIDE_BLOCK, T, M>(kern, kern_slope, loads, k0, b0, b1, out);
+        } else {
+            residual_sums::<BLOCK, T, M>(kern, kern_slope, loads, k0, b0, b1, out);
         }
     }
     // The belt's tangential displacement at those elements, along the tables' rows.
@@ -742,7 +771,25 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // forces, each over all the elements in turn, so that the rays of the elements over a
     // flat part of the road (all of them on a flat road) are found in a loop without a
     // branch, which the compiler vectorises where the target can.
-    let mut geo = [Geometry::<T>::default(); M];
+    // The elements' geometry, one array per quantity, so that a pass over the elements reads
+    // each contiguously (and vectorises where the target can): the radial direction `e_r`
+    // rotated to where the element sits (x, z), the belt point's radius `R + w` (m) and height
+    // (m, ISO 8855 z), the belt slope `s = w' − v` (m), and the outward belt normal (x, z). On
+    // 32-bit Arm the seven lie in one block, which a loop over the elements addresses from one
+    // register (Cortex-M4F median 69,927 instructions per step; 70,775 in three blocks);
+    // elsewhere in three, each under the 2 KiB from which glibc's `memset` clears in f64 with
+    // a string store, which callgrind counts byte by byte (f64 38,764 in one block, 35,476 in
+    // three; f32 23,799 and 23,985).
+    #[cfg(target_arch = "arm")]
+    let mut geo = [[T::ZERO; M]; 7];
+    #[cfg(target_arch = "arm")]
+    let [geo_er0, geo_er1, geo_rw, geo_pz, geo_slope, geo_n0, geo_n1] = &mut geo;
+    #[cfg(not(target_arch = "arm"))]
+    let (mut geo_a, mut geo_b, mut geo_c) =
+        ([[T::ZERO; M]; 3], [[T::ZERO; M]; 2], [[T::ZERO; M]; 2]);
+    #[cfg(not(target_arch = "arm"))]
+    let ([geo_er0, geo_er1, geo_rw], [geo_n0, geo_n1], [geo_pz, geo_slope]) =
+        (&mut geo_a, &mut geo_b, &mut geo_c);
     let mut reach = [false; M];
     let mut flat = [false; M];
     for j in j0..j1 {
@@ -757,13 +804,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         // One question to the road for the whole element: its rays start within half an arc
         // of the centre point and are a tread long, so they all lie within this span.
         let span = half_arc + c.tread;
-        if let (Some(g), Some(re), Some(fl)) = (geo.get_mut(j), reach.get_mut(j), flat.get_mut(j)) {
-            *g = Geometry {
-                rw,
-                pz: p[1],
-                slope,
-                nrm,
-            };
+        if let (Some(re), Some(fl)) = (reach.get_mut(j), flat.get_mut(j)) {
+            (geo_er0[j], geo_er1[j], geo_n0[j], geo_n1[j]) = (er[0], er[1], nrm[0], nrm[1]);
+            (geo_rw[j], geo_pz[j], geo_slope[j]) = (rw, p[1], slope);
             *re = reaches;
             *fl = reaches && input.road.flat_over(p[0] - span, p[0] + span);
         }
@@ -783,56 +826,101 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         reach.get(j).is_some_and(|r| *r) && flat.get(j).is_some_and(|f| !*f)
     });
     let (p0, p1) = (p0.min(j1), p1.min(j1));
+    // Over the flat parts: with SIMD (`wide_blocks`), one ray at a time over all the elements,
+    // in the same order for each element (its centre ray, then the ±kε pairs) as element by
+    // element, so that each element's sums are the same bits. Callgrind instructions per step
+    // at (16, 64) (`reduced_steps`): f32 25,279 element by element, 24,546 ray by ray; f64
+    // 36,131 and 36,732 (two doubles to a register), so f64 and 32-bit Arm go element by
+    // element.
     for (lo, hi) in [(j0, p0), (p1, j1)] {
-        let (Some(geo), Some(er), Some(v), Some(comp), Some(hit)) = (
-            geo.get(lo..hi),
-            c.er.get(lo..hi),
+        let hi = if wide_blocks::<T>() && hi > lo {
+            (lo + (hi - lo).next_multiple_of(8)).min(M)
+        } else {
+            hi
+        };
+        let (Some(er0), Some(er1), Some(rw), Some(pz), Some(slope), Some(n0), Some(n1), Some(v)) = (
+            geo_er0.get(lo..hi),
+            geo_er1.get(lo..hi),
+            geo_rw.get(lo..hi),
+            geo_pz.get(lo..hi),
+            geo_slope.get(lo..hi),
+            geo_n0.get(lo..hi),
+            geo_n1.get(lo..hi),
             vj.get(lo..hi),
-            compression.get_mut(lo..hi),
-            hits.get_mut(lo..hi),
         ) else {
             continue;
         };
-        let rows = geo.iter().zip(er).zip(v);
-        for (((g, er), &v), (comp, hit)) in rows.zip(comp.iter_mut().zip(hit.iter_mut())) {
-            let (er, nrm) = (rotated(*er), g.nrm);
-            let et = [er[1], -er[0]];
-            let wp = g.slope + v;
-            let (d, h) = flat_ray_z(g.pz, g.pz + c.tread * nrm[1], c.tread);
-            let mut sum = if h { c.tread - d } else { T::ZERO };
-            let mut count = u32::from(h);
-            for &(ce, se, offset) in &sub_rays {
+        let (Some(comp), Some(hit)) = (compression.get_mut(lo..hi), hits.get_mut(lo..hi)) else {
+            continue;
+        };
+        // The ray at `sign·kε` from the element's centre (cos kε, sin kε, kε).
+        let ray =
+            |(e0, e1): (T, T), (rw, wp, v): (T, T, T), (m0, m1): (T, T), (ce, se, offset), sign| {
+                let (er, et) = ([e0, e1], [e1, -e0]);
+                let sk = sign * se;
+                let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
+                let rws = rw + wp * sign * offset;
+                let pz = pc[1] + rws * ers[1] + v * -ers[0];
+                let nz = m1 * ce - m0 * sk;
+                let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
+                (if h { c.tread - d } else { T::ZERO }, u32::from(h))
+            };
+        let centre = |pz: T, nz: T| {
+            let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
+            (if h { c.tread - d } else { T::ZERO }, u32::from(h))
+        };
+        let rows = || {
+            (er0.iter().zip(er1))
+                .zip(rw.iter().zip(slope).zip(v))
+                .zip(n0.iter().zip(n1).zip(pz))
+        };
+        if wide_blocks::<T>() {
+            for ((comp, hit), (&pz, &nz)) in
+                comp.iter_mut().zip(hit.iter_mut()).zip(pz.iter().zip(n1))
+            {
+                (*comp, *hit) = centre(pz, nz);
+            }
+            for &sub in &sub_rays {
                 for sign in [T::ONE, -T::ONE] {
-                    let sk = sign * se;
-                    let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
-                    let rws = g.rw + wp * sign * offset;
-                    let pz = pc[1] + rws * ers[1] + v * -ers[0];
-                    let nz = nrm[1] * ce - nrm[0] * sk;
-                    let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
-                    sum += if h { c.tread - d } else { T::ZERO };
-                    count += u32::from(h);
+                    for ((((&e0, &e1), ((&rw, &sl), &v)), ((&m0, &m1), _)), (comp, hit)) in
+                        rows().zip(comp.iter_mut().zip(hit.iter_mut()))
+                    {
+                        let (d, h) = ray((e0, e1), (rw, sl + v, v), (m0, m1), sub, sign);
+                        *comp += d;
+                        *hit += h;
+                    }
                 }
             }
-            *comp = sum;
-            *hit = count;
+        } else {
+            for ((((&e0, &e1), ((&rw, &sl), &v)), ((&m0, &m1), &pz)), (comp, hit)) in
+                rows().zip(comp.iter_mut().zip(hit.iter_mut()))
+            {
+                let (mut sum, mut count) = centre(pz, m1);
+                for &sub in &sub_rays {
+                    for sign in [T::ONE, -T::ONE] {
+                        let (d, h) = ray((e0, e1), (rw, sl + v, v), (m0, m1), sub, sign);
+                        sum += d;
+                        count += h;
+                    }
+                }
+                (*comp, *hit) = (sum, count);
+            }
         }
     }
     for j in p0..p1 {
-        let (Some(g), Some(&re), Some(er), Some(&v)) =
-            (geo.get(j), reach.get(j), c.er.get(j), vj.get(j))
-        else {
-            continue;
-        };
-        if !re {
+        let j = j.min(M - 1);
+        let (rw, slope, v) = (geo_rw[j], geo_slope[j], vj[j]);
+        if !reach[j] {
             continue;
         }
-        let (er, nrm) = (rotated(*er), g.nrm);
+        let er = [geo_er0[j], geo_er1[j]];
+        let nrm = [geo_n0[j], geo_n1[j]];
         let et = [er[1], -er[0]];
         let p = [
-            pc[0] + g.rw * er[0] + v * et[0],
-            pc[1] + g.rw * er[1] + v * et[1],
+            pc[0] + rw * er[0] + v * et[0],
+            pc[1] + rw * er[1] + v * et[1],
         ];
-        let wp = g.slope + v;
+        let wp = slope + v;
         let mut count = 0u32;
         let mut sum = T::ZERO;
         // (An element over a flat part between two that are not gives the same sums here:
@@ -846,7 +934,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                 let sk = sign * se;
                 let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
                 let ets = [ers[1], -ers[0]];
-                let rws = g.rw + wp * sign * offset;
+                let rws = rw + wp * sign * offset;
                 let ps = [
                     pc[0] + rws * ers[0] + v * ets[0],
                     pc[1] + rws * ers[1] + v * ets[1],
@@ -939,8 +1027,9 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             s.shear[j] = T::ZERO;
             continue;
         }
-        let Geometry { rw, pz, slope, nrm } = geo[j];
-        let er = rotated(c.er[j]);
+        let (rw, pz, slope) = (geo_rw[j], geo_pz[j], geo_slope[j]);
+        let nrm = [geo_n0[j], geo_n1[j]];
+        let er = [geo_er0[j], geo_er1[j]];
         let et = [er[1], -er[0]];
         let tan = [-nrm[1], nrm[0]];
         let (wd, vd) = (wdj[j], vdj[j]);
