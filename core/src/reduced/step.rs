@@ -343,10 +343,12 @@ const VELOCITY_BLOCK: usize = if cfg!(target_arch = "arm") { 6 } else { BLOCK };
 
 /// Elements per block of the displacement, slope and residual sums in f32 on targets with SIMD
 /// registers (x86_64: SSE holds sixteen f32 sums in four registers per sum). Callgrind
-/// instructions per step at (16, 64), f32 (`reduced_steps`): 26,684 with 8 for all three,
-/// 25,854 with 16 for the two modal sums and 25,279 with the residual's too; the velocity sums
-/// at 16 cost 250 more, and f64 at 16 costs 1,400 to 4,100 more (its registers hold half as
-/// many), so those keep [`BLOCK`] and [`VELOCITY_BLOCK`].
+/// instructions per step at (16, 64), f32, rolling at 30 km/h on a flat road through a `&dyn
+/// RoadProfile` (a scratch harness): 26,684 with 8 for all three, 25,854 with 16 for the two
+/// modal sums and 25,279 with the residual's too (with the rays below, 24,584, 23,985 and
+/// 24,256 at 12, 16 and 24); the velocity sums at 16 cost 250 more, and f64 at 16 costs 1,400
+/// to 4,100 more (its registers hold half as many), so those keep [`BLOCK`] and
+/// [`VELOCITY_BLOCK`].
 const WIDE_BLOCK: usize = 16;
 
 /// Whether the displacement, slope and residual sums take [`WIDE_BLOCK`] elements at a time:
@@ -778,8 +780,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // 32-bit Arm the seven lie in one block, which a loop over the elements addresses from one
     // register (Cortex-M4F median 69,927 instructions per step; 70,775 in three blocks);
     // elsewhere in three, each under the 2 KiB from which glibc's `memset` clears in f64 with
-    // a string store, which callgrind counts byte by byte (f64 38,764 in one block, 35,476 in
-    // three; f32 23,799 and 23,985).
+    // a string store, which callgrind counts byte by byte (as for [`WIDE_BLOCK`]: f64 38,764
+    // in one block, 35,476 in three; f32 23,799 and 23,985).
     #[cfg(target_arch = "arm")]
     let mut geo = [[T::ZERO; M]; 7];
     #[cfg(target_arch = "arm")]
@@ -828,8 +830,11 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     let (p0, p1) = (p0.min(j1), p1.min(j1));
     // Over the flat parts: with SIMD (`wide_blocks`), one ray at a time over all the elements,
     // in the same order for each element (its centre ray, then the ±kε pairs) as element by
-    // element, so that each element's sums are the same bits. Callgrind instructions per step
-    // at (16, 64) (`reduced_steps`): f32 25,279 element by element, 24,546 ray by ray; f64
+    // element, so that each element's sums are the same bits. The range is padded to a whole
+    // number of 8 elements (within M), so that no ray ends in a scalar remainder loop; the
+    // padded elements' sums are not used (the force loop takes j0..j1, and the road feature's
+    // elements p0..p1 are found again below). Callgrind instructions per step, as for
+    // [`WIDE_BLOCK`]: f32 25,279 element by element, 24,546 ray by ray, 23,938 padded; f64
     // 36,131 and 36,732 (two doubles to a register), so f64 and 32-bit Arm go element by
     // element.
     for (lo, hi) in [(j0, p0), (p1, j1)] {
