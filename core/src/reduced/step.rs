@@ -403,8 +403,9 @@ fn residual_sums<const B: usize, T: Float, const M: usize>(
 
 /// `out[i][j] = Σ_k term(k, cos nφ_j, sin nφ_j)[i]` for the elements `j0..j1` (`j1 <= M`),
 /// summed from zero in mode order into `out`, which holds zeros. The table rows are read
-/// `BLOCK` elements at a time with the sums held over the modes; a block may reach past
-/// `j0..j1` and fill a few more elements, with the same sums.
+/// [`WIDE_BLOCK`] elements at a time where [`wide_blocks`] holds and [`BLOCK`] elsewhere, with
+/// the sums held over the modes ([`modal_sums_by`]); a block may reach past `j0..j1` and fill a
+/// few more elements, with the same sums.
 #[inline(always)]
 fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
     cs: &[[T; M]; N],
@@ -421,7 +422,8 @@ fn modal_sums<T: Float, const N: usize, const M: usize, const K: usize>(
     }
 }
 
-/// [`modal_sums`], `BLOCK` elements at a time.
+/// [`modal_sums`], `BLOCK` elements at a time (a block size of its own for the velocity sums:
+/// [`VELOCITY_BLOCK`]).
 #[inline(always)]
 fn modal_sums_by<const BLOCK: usize, T: Float, const N: usize, const M: usize, const K: usize>(
     cs: &[[T; M]; N],
@@ -831,7 +833,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // Over the flat parts: with SIMD (`wide_blocks`), one ray at a time over all the elements,
     // in the same order for each element (its centre ray, then the ±kε pairs) as element by
     // element, so that each element's sums are the same bits. The range is padded to a whole
-    // number of 8 elements (within M), so that no ray ends in a scalar remainder loop; the
+    // number of [`BLOCK`] elements (within M), so that no ray ends in a scalar remainder loop; the
     // padded elements' sums are not used (the force loop takes j0..j1, and the road feature's
     // elements p0..p1 are found again below). Callgrind instructions per step, as for
     // [`WIDE_BLOCK`]: f32 25,279 element by element, 24,546 ray by ray, 23,938 padded; f64
@@ -839,7 +841,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     // element.
     for (lo, hi) in [(j0, p0), (p1, j1)] {
         let hi = if wide_blocks::<T>() && hi > lo {
-            (lo + (hi - lo).next_multiple_of(8)).min(M)
+            (lo + (hi - lo).next_multiple_of(BLOCK)).min(M)
         } else {
             hi
         };
@@ -858,6 +860,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         let (Some(comp), Some(hit)) = (compression.get_mut(lo..hi), hits.get_mut(lo..hi)) else {
             continue;
         };
+        // A ray from height `pz` along a normal with z component `nz`: its compression of the
+        // tread, and whether it reaches the road (1 or 0).
+        let centre = |pz: T, nz: T| {
+            let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
+            (if h { c.tread - d } else { T::ZERO }, u32::from(h))
+        };
         // The ray at `sign·kε` from the element's centre (cos kε, sin kε, kε).
         let ray =
             |(e0, e1): (T, T), (rw, wp, v): (T, T, T), (m0, m1): (T, T), (ce, se, offset), sign| {
@@ -866,14 +874,8 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
                 let ers = [er[0] * ce + et[0] * sk, er[1] * ce + et[1] * sk];
                 let rws = rw + wp * sign * offset;
                 let pz = pc[1] + rws * ers[1] + v * -ers[0];
-                let nz = m1 * ce - m0 * sk;
-                let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
-                (if h { c.tread - d } else { T::ZERO }, u32::from(h))
+                centre(pz, m1 * ce - m0 * sk)
             };
-        let centre = |pz: T, nz: T| {
-            let (d, h) = flat_ray_z(pz, pz + c.tread * nz, c.tread);
-            (if h { c.tread - d } else { T::ZERO }, u32::from(h))
-        };
         let rows = || {
             (er0.iter().zip(er1))
                 .zip(rw.iter().zip(slope).zip(v))
