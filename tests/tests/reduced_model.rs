@@ -65,10 +65,17 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
         Coefficients::<f64, N, M>::new(&p, 1_000.0),
         Err(CoefficientError::Unstable { .. })
     ));
-    // The default needs 3 kHz; a small model runs at 1 kHz. (4, 16) is refused at any rate: its
-    // residual coupling between elements would not settle (below).
+    // The default needs 3 kHz. (6, 12)'s modes are stable at 1 kHz, but under the residual
+    // coupling's lag of 1 ms its tread would need 98,756 N s/m^3 of radial damping (bundled:
+    // 5.0e4; with the check bypassed it diverges in contact at 1 kHz and rings by 410-560 N at
+    // 1.25-1.5 kHz): refused at 1 kHz, accepted from 2 kHz (below). (4, 16) is refused at any
+    // rate: its residual coupling between elements would not settle.
     assert!(Coefficients::<f64, N, M>::new(&p, 3_000.0).is_ok());
-    assert!(Coefficients::<f64, 6, 12>::new(&p, 1_000.0).is_ok());
+    assert!(matches!(
+        Coefficients::<f64, 6, 12>::new(&p, 1_000.0),
+        Err(CoefficientError::TreadDamping { .. })
+    ));
+    assert!(Coefficients::<f64, 6, 12>::new(&p, 2_000.0).is_ok());
     assert!(matches!(
         Coefficients::<f64, 4, 16>::new(&p, 1_000.0),
         Err(CoefficientError::ResidualCoupling(_))
@@ -95,6 +102,80 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
         Err(CoefficientError::ResidualCoupling(rho)) => assert!(rho > 0.95 && rho < 3.0, "{rho}"),
         other => panic!("{other:?}"),
     }
+}
+
+/// Rolls the default model free at 5 km/h on a flat road with tire `p` at `rate_hz` for 1 s,
+/// as [`roll_on_flat`], and returns Fz's peak-to-peak over the last 0.2 s, N.
+fn fz_ripple_rolling_slowly(p: &TireParams, r0: f64, rate_hz: f64) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let steps = rate_hz as u32;
+    roll_with(p, r0, rate_hz, 5.0, &FlatRoad, steps, |i, _, o| {
+        if f64::from(i) >= 0.8 * rate_hz {
+            assert!(o.flags.has(Flags::CONTACT));
+            lo = lo.min(o.fz);
+            hi = hi.max(o.fz);
+        }
+    });
+    hi - lo
+}
+
+/// The residual flexibility between elements is applied from the previous step's loads. That
+/// lag takes `kn·dt·|λ|/(1 − |λ|)` of damping from each element's tread damper along the
+/// pattern of loads where `kn·C` has its most negative eigenvalue λ, so a tread with too
+/// little radial damping rings by itself (bundled tire with 0 N s/m^3 at 10 kHz: 231 N of Fz
+/// peak to peak at 5 km/h; 500 N s/m^3: 22 N, measured with the check bypassed). The
+/// constructor refuses such a tread, naming the least damping it accepts, which halves when
+/// the rate doubles; what it accepts rolls quietly.
+#[test]
+fn a_tread_damping_the_lagged_residual_coupling_would_overcome_is_refused() {
+    let (p, r0) = params();
+    let least_at = |rate: f64| {
+        let mut low = p;
+        low.tread_radial_damping = 500.0;
+        match Coefficients::<f64, N, M>::new(&low, rate) {
+            Err(CoefficientError::TreadDamping {
+                radial_damping,
+                least,
+            }) => {
+                assert_eq!(radial_damping, 500.0);
+                least
+            }
+            other => panic!("{rate} Hz: {other:?}"),
+        }
+    };
+    let (least10, least20) = (least_at(10_000.0), least_at(20_000.0));
+    eprintln!("least tread radial damping: {least10:.1} N s/m^3 at 10 kHz, {least20:.1} at 20 kHz");
+    assert!(
+        least10 > 500.0 && least10 < p.tread_radial_damping,
+        "{least10}"
+    );
+    assert!(
+        (least20 * 2.0 / least10 - 1.0).abs() < 1e-9,
+        "{least20} {least10}"
+    );
+    // The message names the field to change.
+    let mut low = p;
+    low.tread_radial_damping = 500.0;
+    let message = Coefficients::<f64, N, M>::new(&low, 10_000.0)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("tread.radial_damping"), "{message}");
+    // At 50 kHz the lag is a fifth as long, and 500 N s/m^3 is accepted (least {least10}/5).
+    let at50 = Coefficients::<f64, N, M>::new(&low, 50_000.0);
+    assert!(least10 / 5.0 < 500.0 && at50.is_ok(), "{at50:?}");
+    // What is accepted rolls quietly: just above the least at 10 kHz, and 500 N s/m^3 at 50 kHz,
+    // within a newton peak to peak, as the bundled tread.
+    let mut marginal = p;
+    marginal.tread_radial_damping = least10 * 1.01;
+    let ripple = [
+        fz_ripple_rolling_slowly(&marginal, r0, 10_000.0),
+        fz_ripple_rolling_slowly(&low, r0, 50_000.0),
+        fz_ripple_rolling_slowly(&p, r0, 10_000.0),
+    ];
+    eprintln!(
+        "Fz peak to peak at 5 km/h: {ripple:.3?} N (marginal at 10 kHz, 500 at 50 kHz, bundled)"
+    );
+    assert!(ripple.iter().all(|r| *r < 1.0), "{ripple:?}");
 }
 
 /// The contact elements move with the belt and are relabelled every element pitch; steady
@@ -137,18 +218,33 @@ fn roll_on_flat(steps: u32, each: impl FnMut(u32, &State<f64, N, M>, &Output<f64
 fn roll_on(
     road: &dyn RoadProfile<f64>,
     steps: u32,
-    mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>),
+    each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>),
 ) {
     let (p, r0) = params();
-    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
-    let mut settling = p;
+    roll_with(&p, r0, 10_000.0, 30.0, road, steps, each);
+}
+
+/// As [`roll_on`], with tire `p` (unloaded radius `r0`, m) at `rate_hz` and `kmh`; the first
+/// 0.4 s heavily damped.
+fn roll_with(
+    p: &TireParams,
+    r0: f64,
+    rate_hz: f64,
+    kmh: f64,
+    road: &dyn RoadProfile<f64>,
+    steps: u32,
+    mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>),
+) {
+    let c = Coefficients::<f64, N, M>::new(p, rate_hz).unwrap();
+    let mut settling = *p;
     settling.damping_ratios = [0.5; 3];
-    let cs = Coefficients::<f64, N, M>::new(&settling, 10_000.0).unwrap();
+    let cs = Coefficients::<f64, N, M>::new(&settling, rate_hz).unwrap();
     let mut s = State::<f64, N, M>::rest();
-    let (v, z) = (30.0 / 3.6, r0 - 0.0145);
+    let (v, z, dt) = (kmh / 3.6, r0 - 0.0145, 1.0 / rate_hz);
+    let settled = (0.4 * rate_hz) as u32;
     for i in 0..steps {
         let input = Input {
-            spindle_position: [v * f64::from(i) * 1e-4, z],
+            spindle_position: [v * f64::from(i) * dt, z],
             spindle_velocity: [v, 0.0],
             spin: if i == 0 {
                 Spin::Speed(v / p.belt_radius)
@@ -158,7 +254,7 @@ fn roll_on(
             friction: 1.0,
             road,
         };
-        let o = step(if i < 4_000 { &cs } else { &c }, &mut s, &input);
+        let o = step(if i < settled { &cs } else { &c }, &mut s, &input);
         each(i, &s, &o);
     }
 }

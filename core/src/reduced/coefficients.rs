@@ -31,6 +31,17 @@ pub enum CoefficientError {
     /// not settle: the spectral radius of `kn·C` between distinct elements (see
     /// `Coefficients::res`) is not below 1. Too few modes for the tread's stiffness.
     ResidualCoupling(f64),
+    /// The tread's radial damping is too low for the step: the residual flexibility between
+    /// elements, applied from the previous step's loads, lags the loads by one step, which for a
+    /// pattern of element loads along which `kn·C` has the eigenvalue `λ < 0` adds the damping
+    /// `kn·dt·λ/(1 + λ)` to each element's tread damper (to first order in `ω·dt`). The tread
+    /// must carry more than the most negative of them, or the loaded tire can ring by itself.
+    TreadDamping {
+        /// The tire's `tread_radial_damping`, N·s/m³.
+        radial_damping: f64,
+        /// The least accepted at this rate, N·s/m³ (it scales with the step, 1/rate).
+        least: f64,
+    },
 }
 
 /// Largest supported angle between neighbouring contact elements, rad: the step rotates the
@@ -63,6 +74,13 @@ impl core::fmt::Display for CoefficientError {
             CoefficientError::ResidualCoupling(rho) => write!(
                 f,
                 "the residual flexibility between contact elements does not settle (spectral radius {rho:.3}, must be below 1): use more modes N"
+            ),
+            CoefficientError::TreadDamping {
+                radial_damping,
+                least,
+            } => write!(
+                f,
+                "the tread's radial damping {radial_damping} N s/m^3 is below {least:.0} N s/m^3, the least at this rate: the residual flexibility between contact elements, applied from the previous step's loads, would make the tread's damping negative for some pattern of element loads and let the loaded tire ring by itself; raise tread.radial_damping or the rate"
             ),
             CoefficientError::ElementSpacing(d) => write!(
                 f,
@@ -271,6 +289,77 @@ fn coupling_radius<const M: usize>(res: &[impl Float; M], kn: f64) -> f64 {
         }
     }
     libm::sqrt(lambda2)
+}
+
+/// A lower bound on the eigenvalues of `kn·C` between distinct elements, the symmetric
+/// Toeplitz matrix with zero diagonal and `kn·res[d]` at distance `d` (`res = C(d·Δφ)`, m/N;
+/// `kn`, N/m): the largest `x` found by bisection at which `kn·C − x·I` is positive definite.
+/// By Cauchy's interlacing theorem the eigenvalues of `kn·C` over any subset of the elements
+/// (the elements in contact) lie at or above it too. The bound is taken 1e-9 of the
+/// Gershgorin radius lower, against rounding. Positive definiteness of a symmetric
+/// Toeplitz matrix is tested with Durbin's recursion (Golub and Van Loan, Algorithm 4.7.1):
+/// every ratio of successive leading principal minors must be positive. O(M²) per test, two
+/// arrays of M on the stack, no allocation. Returns 0 when no eigenvalue is negative.
+fn coupling_floor<const M: usize>(res: &[impl Float; M], kn: f64) -> f64 {
+    let t = |d: usize| kn * res.get(d).map_or(0.0, |v| v.to_f64());
+    // `kn·C − x·I` for x < 0: its diagonal is −x > 0.
+    let definite = |x: f64| {
+        let t0 = -x;
+        if t0.is_nan() || t0 <= 0.0 {
+            return false;
+        }
+        let r = |d: usize| t(d) / t0;
+        let mut y = [0.0f64; M];
+        let mut z = [0.0f64; M];
+        let mut alpha = -r(1);
+        let mut beta = 1.0f64;
+        if let Some(y0) = y.first_mut() {
+            *y0 = alpha;
+        }
+        for k in 1..M {
+            beta *= 1.0 - alpha * alpha;
+            if beta.is_nan() || beta <= 0.0 {
+                return false;
+            }
+            if k + 1 == M {
+                break;
+            }
+            let mut sum = r(k + 1);
+            for (i, yi) in y[..k].iter().enumerate() {
+                sum += r(k - i) * yi;
+            }
+            alpha = -sum / beta;
+            for (zi, (a, b)) in z[..k]
+                .iter_mut()
+                .zip(y[..k].iter().zip(y[..k].iter().rev()))
+            {
+                *zi = a + alpha * b;
+            }
+            y[..k].copy_from_slice(&z[..k]);
+            y[k] = alpha;
+        }
+        true
+    };
+    // Gershgorin: every eigenvalue is at least −Σ_{d≠0}|kn·C(d)|.
+    let reach: f64 = (1..M).map(|d| 2.0 * libm::fabs(t(d))).sum();
+    if !(reach > 0.0 && reach.is_finite()) {
+        return if reach == 0.0 { 0.0 } else { f64::NEG_INFINITY };
+    }
+    let mut lo = -reach * (1.0 + 1e-9) - f64::MIN_POSITIVE;
+    if !definite(lo) {
+        return f64::NEG_INFINITY;
+    }
+    let mut hi = 0.0f64;
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if definite(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    // Less a margin far above the rounding of the test near the least eigenvalue.
+    lo - 1e-9 * reach
 }
 
 /// Highest wave number summed in the residual flexibility.
@@ -569,6 +658,16 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         if rho.is_nan() || rho >= COUPLING_LIMIT {
             return Err(CoefficientError::ResidualCoupling(rho));
         }
+        // The residual coupling's lag (`CoefficientError::TreadDamping`): with λ >= −ρ > −0.95
+        // the most negative pattern takes kn·dt·|λ|/(1 − |λ|) from the tread damper.
+        let lambda = -coupling_floor::<M>(&coeffs.res[1], kn);
+        let least = kn * dt * lambda / (1.0 - lambda) / area;
+        if !(lambda < 1.0 && p.tread_radial_damping >= least) {
+            return Err(CoefficientError::TreadDamping {
+                radial_damping: p.tread_radial_damping,
+                least,
+            });
+        }
         Ok(coeffs)
     }
 
@@ -657,5 +756,107 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         let dt = self.dt.to_f64();
         let ev = torsion_eigenvalues(self.k0.to_f64(), 0.0, dt);
         libm::fabs(libm::atan2(ev[0].1, ev[0].0)) / (crate::TWO_PI * dt)
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::needless_range_loop, clippy::float_cmp)] // test code: textbook Jacobi
+mod tests {
+    use super::coupling_floor;
+
+    /// Eigenvalues of a small symmetric matrix by cyclic Jacobi rotations (an independent
+    /// computation: no Toeplitz structure, no definiteness test).
+    fn jacobi_eigenvalues<const K: usize>(mut a: [[f64; K]; K], n: usize) -> f64 {
+        for _ in 0..100 {
+            let mut off = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    if i != j {
+                        off += a[i][j] * a[i][j];
+                    }
+                }
+            }
+            if off < 1e-30 {
+                break;
+            }
+            for p in 0..n {
+                for q in (p + 1)..n {
+                    if a[p][q] == 0.0 {
+                        continue;
+                    }
+                    let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                    let t = theta.signum() / (theta.abs() + libm::sqrt(theta * theta + 1.0));
+                    let t = if theta == 0.0 { 1.0 } else { t };
+                    let c = 1.0 / libm::sqrt(t * t + 1.0);
+                    let s = t * c;
+                    for k in 0..n {
+                        let (kp, kq) = (a[k][p], a[k][q]);
+                        a[k][p] = c * kp - s * kq;
+                        a[k][q] = s * kp + c * kq;
+                    }
+                    for k in 0..n {
+                        let (pk, qk) = (a[p][k], a[q][k]);
+                        a[p][k] = c * pk - s * qk;
+                        a[q][k] = s * pk + c * qk;
+                    }
+                }
+            }
+        }
+        (0..n).map(|i| a[i][i]).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The floor lies at or below the least eigenvalue of `kn·C` over every run of
+    /// neighbouring elements and over scattered subsets, and within 3e-9 (relative to the
+    /// kernel's size) of the whole window's least eigenvalue, for kernels of both signs. (The floor is taken 1e-9
+    /// of the Gershgorin radius, `2·scale` here, below the bisection's result.)
+    #[test]
+    fn the_coupling_floor_bounds_the_eigenvalues_of_every_subset_of_elements() {
+        const M: usize = 20;
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for case in 0..12 {
+            // A decaying, oscillating kernel as the truncated modes give (m/N), and kn (N/m).
+            let mut res = [0.0f64; M];
+            for (d, r) in res.iter_mut().enumerate().skip(1) {
+                let decay = libm::exp(-(d as f64) * (0.1 + 0.05 * case as f64));
+                *r = 1e-7 * decay * (libm::cos(0.9 * d as f64 + next()) + 0.3 * next());
+            }
+            let kn = 2.4e5;
+            let floor = coupling_floor::<M>(&res, kn);
+            let scale: f64 = res.iter().map(|r| kn * r.abs()).sum();
+            let matrix = |idx: &[usize]| {
+                let mut a = [[0.0f64; M]; M];
+                for (i, &ei) in idx.iter().enumerate() {
+                    for (j, &ej) in idx.iter().enumerate() {
+                        a[i][j] = kn * res[ei.abs_diff(ej)];
+                    }
+                }
+                a
+            };
+            let all: [usize; M] = core::array::from_fn(|i| i);
+            let whole = jacobi_eigenvalues(matrix(&all), M);
+            assert!(floor <= whole, "case {case}: floor {floor} above {whole}");
+            assert!(
+                whole - floor < 3e-9 * scale,
+                "case {case}: floor {floor}, least {whole}"
+            );
+            for len in 2..M {
+                for start in 0..=(M - len) {
+                    let run: [usize; M] = core::array::from_fn(|i| (start + i).min(M - 1));
+                    let least = jacobi_eigenvalues(matrix(&run[..len]), len);
+                    assert!(floor <= least, "case {case}: run {start}+{len}");
+                }
+            }
+            let scattered = [0, 2, 3, 7, 11, 12, 13, 19];
+            let least = jacobi_eigenvalues(matrix(&scattered), scattered.len());
+            assert!(floor <= least, "case {case}: scattered");
+        }
+        // No coupling: nothing negative.
+        assert_eq!(coupling_floor::<M>(&[0.0f64; M], 2.4e5), 0.0);
     }
 }

@@ -135,7 +135,8 @@ fn coefficient_error(e: &CoefficientError, tire: &TireFile, scalar: &str, rate: 
         )),
         CoefficientError::Unstable { .. }
         | CoefficientError::ElementSpacing(_)
-        | CoefficientError::ResidualCoupling(_) => Error::Model(format!(
+        | CoefficientError::ResidualCoupling(_)
+        | CoefficientError::TreadDamping { .. } => Error::Model(format!(
             "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
             tire.file
         )),
