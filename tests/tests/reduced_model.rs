@@ -136,8 +136,9 @@ fn a_tread_damping_the_lagged_residual_coupling_would_overcome_is_refused() {
             Err(CoefficientError::TreadDamping {
                 radial_damping,
                 least,
+                rate_hz,
             }) => {
-                assert_eq!(radial_damping, 500.0);
+                assert_eq!((radial_damping, rate_hz), (500.0, rate));
                 least
             }
             other => panic!("{rate} Hz: {other:?}"),
@@ -160,6 +161,15 @@ fn a_tread_damping_the_lagged_residual_coupling_would_overcome_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(message.contains("tread.radial_damping"), "{message}");
+    // ... and the least rate that takes it: the least damping scales with the step.
+    let rate = (10_000.0 * least10 / 500.0_f64).ceil();
+    assert!(
+        message.contains(&format!("at least {rate:.0} Hz")),
+        "{message}"
+    );
+    assert!(Coefficients::<f64, N, M>::new(&low, rate).is_ok());
+    assert!(Coefficients::<f64, N, M>::new(&low, rate - 2.0).is_err());
+    eprintln!("{message}");
     // At 50 kHz the lag is a fifth as long, and 500 N s/m^3 is accepted (least {least10}/5).
     let at50 = Coefficients::<f64, N, M>::new(&low, 50_000.0);
     assert!(least10 / 5.0 < 500.0 && at50.is_ok(), "{at50:?}");

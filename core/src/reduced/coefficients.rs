@@ -41,6 +41,8 @@ pub enum CoefficientError {
         radial_damping: f64,
         /// The least accepted at this rate, N·s/m³ (it scales with the step, 1/rate).
         least: f64,
+        /// The step rate asked for, Hz.
+        rate_hz: f64,
     },
 }
 
@@ -78,10 +80,20 @@ impl core::fmt::Display for CoefficientError {
             CoefficientError::TreadDamping {
                 radial_damping,
                 least,
-            } => write!(
-                f,
-                "the tread's radial damping {radial_damping} N s/m^3 is below {least:.0} N s/m^3, the least at this rate: the residual flexibility between contact elements, applied from the previous step's loads, would make the tread's damping negative for some pattern of element loads and let the loaded tire ring by itself; raise tread.radial_damping or the rate"
-            ),
+                rate_hz,
+            } => {
+                write!(
+                    f,
+                    "the tread's radial damping {radial_damping} N s/m^3 is below {least:.0} N s/m^3, the least at {rate_hz} Hz: the residual flexibility between contact elements, applied from the previous step's loads, would make the tread's damping negative for some pattern of element loads and let the loaded tire ring by itself; raise tread.radial_damping"
+                )?;
+                // The least damping scales with the step: this tread's least rate.
+                let rate = rate_hz * least / radial_damping;
+                if rate.is_finite() && rate <= RATE_RANGE_HZ.1 {
+                    write!(f, " or the rate to at least {:.0} Hz", libm::ceil(rate))
+                } else {
+                    write!(f, " (no supported rate takes this tread)")
+                }
+            }
             CoefficientError::ElementSpacing(d) => write!(
                 f,
                 "contact elements {d:.4} rad apart, more than {MAX_ELEMENT_SPACING} rad: use more elements or a smaller footprint window"
@@ -666,6 +678,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             return Err(CoefficientError::TreadDamping {
                 radial_damping: p.tread_radial_damping,
                 least,
+                rate_hz,
             });
         }
         Ok(coeffs)
