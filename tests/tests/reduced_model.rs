@@ -65,19 +65,35 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
         Coefficients::<f64, N, M>::new(&p, 1_000.0),
         Err(CoefficientError::Unstable { .. })
     ));
-    // The default needs 3 kHz. (6, 12)'s modes are stable at 1 kHz, but under the residual
-    // coupling's lag of 1 ms its tread would need 98,756 N s/m^3 of radial damping (bundled:
-    // 5.0e4; with the check bypassed it diverges in contact at 1 kHz and rings by 410-560 N at
-    // 1.25-1.5 kHz): refused at 1 kHz, accepted from 2 kHz (below). (4, 16) is refused at any
-    // rate: its residual coupling between elements would not settle.
+    // The default needs 3 kHz: below it the loaded elements' stiffness, which the step takes
+    // explicitly, is too much for the stiffest combination of its modes (a dent under the
+    // footprint; at 1.75 kHz, accepted before that combination was checked, (12, 24) rang by
+    // 3.9 kN peak to peak rolling at 5 km/h, measured; see the test below). (6, 12) is refused at 1 kHz on that
+    // count too; at 1.5-1.75 kHz its tread would need more radial damping than the bundled
+    // 5.0e4 N s/m^3 under the residual coupling's lag (with that check bypassed it rings by
+    // 410-560 N at 1.25-1.5 kHz); it is accepted from 2 kHz. (4, 16) is refused at any rate:
+    // its residual coupling between elements would not settle.
     assert!(Coefficients::<f64, N, M>::new(&p, 3_000.0).is_ok());
     assert!(matches!(
+        Coefficients::<f64, N, M>::new(&p, 2_750.0),
+        Err(CoefficientError::Unstable { .. })
+    ));
+    assert!(matches!(
+        Coefficients::<f64, 12, 24>::new(&p, 2_250.0),
+        Err(CoefficientError::Unstable { .. })
+    ));
+    assert!(Coefficients::<f64, 12, 24>::new(&p, 2_500.0).is_ok());
+    assert!(matches!(
         Coefficients::<f64, 6, 12>::new(&p, 1_000.0),
+        Err(CoefficientError::Unstable { .. })
+    ));
+    assert!(matches!(
+        Coefficients::<f64, 6, 12>::new(&p, 1_500.0),
         Err(CoefficientError::TreadDamping { .. })
     ));
     assert!(Coefficients::<f64, 6, 12>::new(&p, 2_000.0).is_ok());
     assert!(matches!(
-        Coefficients::<f64, 4, 16>::new(&p, 1_000.0),
+        Coefficients::<f64, 4, 16>::new(&p, 50_000.0),
         Err(CoefficientError::ResidualCoupling(_))
     ));
     assert!(Coefficients::<f64, N, M>::new(&p, 50_000.0).is_ok());
@@ -109,7 +125,7 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
 fn fz_ripple_rolling_slowly(p: &TireParams, r0: f64, rate_hz: f64) -> f64 {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let steps = rate_hz as u32;
-    roll_with(p, r0, rate_hz, 5.0, &FlatRoad, steps, |i, _, o| {
+    roll_with::<N, M>(p, r0, rate_hz, 5.0, &FlatRoad, steps, |i, _, o| {
         if f64::from(i) >= 0.8 * rate_hz {
             assert!(o.flags.has(Flags::CONTACT));
             lo = lo.min(o.fz);
@@ -188,6 +204,69 @@ fn a_tread_damping_the_lagged_residual_coupling_would_overcome_is_refused() {
     assert!(ripple.iter().all(|r| *r < 1.0), "{ripple:?}");
 }
 
+/// The lowest rate, in steps of 250 Hz from 1 kHz, at which the constructor accepts size
+/// (NN, MM) for tire `p`, and Fz's peak-to-peak there over the last 0.2 s of 1.5 s rolling free
+/// on a flat road at each of `speeds` (km/h), N, with the mean Fz.
+fn ripple_at_lowest_rate<const NN: usize, const MM: usize>(
+    p: &TireParams,
+    r0: f64,
+    speeds: &[f64],
+) -> (f64, Vec<(f64, f64)>) {
+    let mut rate = 1_000.0;
+    while Coefficients::<f64, NN, MM>::new(p, rate).is_err() {
+        rate += 250.0;
+        assert!(rate <= 50_000.0, "({NN}, {MM}) refused at every rate");
+    }
+    let ripple = speeds
+        .iter()
+        .map(|&kmh| {
+            let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
+            let steps = (1.5 * rate) as u32;
+            roll_with::<NN, MM>(p, r0, rate, kmh, &FlatRoad, steps, |i, _, o| {
+                assert!(
+                    !o.flags.has(Flags::STATE_RESET),
+                    "({NN}, {MM}) at {rate} Hz, {kmh} km/h"
+                );
+                if f64::from(i) >= 1.3 * rate {
+                    (lo, hi, sum, count) = (lo.min(o.fz), hi.max(o.fz), sum + o.fz, count + 1.0);
+                }
+            });
+            (hi - lo, sum / count)
+        })
+        .collect();
+    (rate, ripple)
+}
+
+/// The step takes the contact forces explicitly, from the positions at the start of the step;
+/// the constructor checks each mode against the largest stiffness the loaded elements put on
+/// any combination of the modes (a dent under the footprint, which all of them carry), not on
+/// each mode alone. Every size the command line offers, at the lowest rate it accepts, rolls
+/// from 30 to 150 km/h with Fz steady to within 5 % of the load peak to peak (most of that the
+/// relabelling of coarse elements: (8, 16) ripples by 26 N at 5 km/h at 10 kHz too). When
+/// each mode was checked alone, (12, 24) was accepted from 1.75 kHz, where it rang by
+/// 3.9 kN peak to peak at 5 km/h and 6.7 kN at 150 km/h (measured).
+#[test]
+fn every_size_at_the_lowest_rate_it_is_accepted_rolls_steadily() {
+    let (p, r0) = params();
+    let speeds = [30.0, 150.0];
+    let runs = [
+        ("8:16", ripple_at_lowest_rate::<8, 16>(&p, r0, &speeds)),
+        ("12:24", ripple_at_lowest_rate::<12, 24>(&p, r0, &speeds)),
+        ("16:32", ripple_at_lowest_rate::<16, 32>(&p, r0, &speeds)),
+        ("16:64", ripple_at_lowest_rate::<16, 64>(&p, r0, &speeds)),
+        ("24:48", ripple_at_lowest_rate::<24, 48>(&p, r0, &speeds)),
+        ("32:64", ripple_at_lowest_rate::<32, 64>(&p, r0, &speeds)),
+    ];
+    for (size, (rate, ripple)) in &runs {
+        eprintln!(
+            "{size} from {rate} Hz: Fz peak to peak (N) and mean (N) at {speeds:?} km/h: {ripple:.1?}"
+        );
+        for (pp, mean) in ripple {
+            assert!(*pp < 0.05 * mean, "{size} at {rate} Hz: {pp} N of {mean} N");
+        }
+    }
+}
+
 /// The contact elements move with the belt and are relabelled every element pitch; steady
 /// rolling on a flat road must stay steady (no force ripple at the pitch frequency, about
 /// 1.4 kHz at 30 km/h at M = 64). The bound, 0.1 % of the load, is a tenth of what the paper's figures
@@ -236,20 +315,21 @@ fn roll_on(
 
 /// As [`roll_on`], with tire `p` (unloaded radius `r0`, m) at `rate_hz` and `kmh`; the first
 /// 0.4 s heavily damped.
-fn roll_with(
+fn roll_with<const NN: usize, const MM: usize>(
     p: &TireParams,
     r0: f64,
     rate_hz: f64,
     kmh: f64,
     road: &dyn RoadProfile<f64>,
     steps: u32,
-    mut each: impl FnMut(u32, &State<f64, N, M>, &Output<f64>),
+    mut each: impl FnMut(u32, &State<f64, NN, MM>, &Output<f64>),
 ) {
-    let c = Coefficients::<f64, N, M>::new(p, rate_hz).unwrap();
+    let c = Coefficients::<f64, NN, MM>::new(p, rate_hz).unwrap();
     let mut settling = *p;
     settling.damping_ratios = [0.5; 3];
-    let cs = Coefficients::<f64, N, M>::new(&settling, rate_hz).unwrap();
-    let mut s = State::<f64, N, M>::rest();
+    // (At the lowest rates the heavily damped modes may not be stable: then no settling.)
+    let cs = Coefficients::<f64, NN, MM>::new(&settling, rate_hz).unwrap_or_else(|_| c.clone());
+    let mut s = State::<f64, NN, MM>::rest();
     let (v, z, dt) = (kmh / 3.6, r0 - 0.0145, 1.0 / rate_hz);
     let settled = (0.4 * rate_hz) as u32;
     for i in 0..steps {

@@ -426,17 +426,20 @@ impl C64 {
 }
 
 /// The two eigenvalues of one mode's discrete transition (the complex amplitude `Y = a − i·b`
-/// of `w = a·cos nφ + b·sin nφ`), for modal stiffness `k`, damping relative to the rotating rim
-/// `c` and damping in the fixed frame `cf` (the tread's), per unit mass, gyroscopic rate `gs`
-/// (= `G`), rotating-damping rate `ns` (= `n·Ω`) and step `dt`.
+/// of `w = a·cos nφ + b·sin nφ`), for modal stiffness `k` (made discrete-exact by
+/// [`discrete_mode`], as the step makes it), stiffness taken explicitly `kx` (the tread's: the
+/// step takes the contact forces from the positions at the start of the step), damping relative
+/// to the rotating rim `c` and damping in the fixed frame `cf` (the tread's), per unit mass,
+/// gyroscopic rate `gs` (= `G`), rotating-damping rate `ns` (= `n·Ω`) and step `dt`.
 ///
-/// The step is symplectic Euler on `Ÿ + 2iGẎ + KY + c(Ẏ + inΩY) + cf·Ẏ = F/M` with the
+/// The step is symplectic Euler on `Ÿ + 2iGẎ + (K + Kx)Y + c(Ẏ + inΩY) + cf·Ẏ = F/M` with the
 /// gyroscopic term taken at the midpoint of the velocity update (so that it does no work):
-/// `V' = αY + βV`, `Y' = Y + dt·V'` with `α = −dt(K + icnΩ)/(1 + iG·dt)` and
-/// `β = (1 − iG·dt − dt(c + cf))/(1 + iG·dt)`, so the eigenvalues solve
+/// `V' = αY + βV`, `Y' = Y + dt·V'` with `α = −dt(K' + Kx + icnΩ)/(1 + iG·dt)` (`K'` the
+/// discrete-exact `K`) and `β = (1 − iG·dt − dt(c + cf))/(1 + iG·dt)`, so the eigenvalues solve
 /// `λ² − (1 + β + dt·α)λ + β = 0`.
 pub(crate) fn mode_eigenvalues(
     k: f64,
+    kx: f64,
     c: f64,
     cf: f64,
     gs: f64,
@@ -444,6 +447,7 @@ pub(crate) fn mode_eigenvalues(
     dt: f64,
 ) -> [(f64, f64); 2] {
     let (kp, g) = discrete_mode(k * dt * dt, gs * dt);
+    let kp = kp + kx * dt * dt;
     let inv_d = C64 {
         re: 1.0 / (1.0 + g * g),
         im: -g / (1.0 + g * g),
@@ -684,24 +688,73 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         Ok(coeffs)
     }
 
+    /// The largest stiffness per unit modal mass that the loaded elements (the middle
+    /// [`LOADED_FRACTION`] of the window, each `kn` along the radius) put on any combination of
+    /// the flexible modes: the largest eigenvalue of `M^−½·K_c·M^−½`, `K_c = kn·Σ_j φ_j·φ_jᵀ`
+    /// with `φ_j` the modes' radial shapes (`cos nφ_j`, `sin nφ_j`, n = 1..N) at element j,
+    /// (rad/s)². Near the footprint's centre every mode is near its crest, so their sum, a dent
+    /// under the footprint, carries the loaded elements' stiffness on the modes' combined mass:
+    /// up to about N times what one mode carries. Power iteration from a start with every
+    /// mode in it (the matrix is symmetric and positive semi-definite), its Rayleigh quotient
+    /// taken 1 % larger.
+    fn contact_stiffness(&self, kn: f64) -> f64 {
+        let loaded = libm::round(LOADED_FRACTION * M as f64) as usize;
+        let first = (M - loaded.min(M)) / 2;
+        let scale: [f64; N] = core::array::from_fn(|k| libm::sqrt(self.inv_m[k].to_f64()));
+        let mut x = [[1.0f64; N]; 2];
+        let mut lambda = 0.0f64;
+        for _ in 0..500 {
+            let mut y = [[0.0f64; N]; 2];
+            for j in first..(first + loaded).min(M) {
+                let mut s = 0.0;
+                for k in 0..N {
+                    s += scale[k]
+                        * (x[0][k] * self.cs[k][j].to_f64() + x[1][k] * self.sn[k][j].to_f64());
+                }
+                for k in 0..N {
+                    y[0][k] += kn * s * scale[k] * self.cs[k][j].to_f64();
+                    y[1][k] += kn * s * scale[k] * self.sn[k][j].to_f64();
+                }
+            }
+            let (xy, xx, yy) = (0..N).fold((0.0, 0.0, 0.0), |(xy, xx, yy), k| {
+                (
+                    xy + x[0][k] * y[0][k] + x[1][k] * y[1][k],
+                    xx + x[0][k] * x[0][k] + x[1][k] * x[1][k],
+                    yy + y[0][k] * y[0][k] + y[1][k] * y[1][k],
+                )
+            });
+            let norm = libm::sqrt(yy);
+            if !(norm > 0.0 && norm.is_finite() && xx > 0.0) {
+                return if norm == 0.0 { 0.0 } else { f64::INFINITY };
+            }
+            lambda = xy / xx;
+            for k in 0..N {
+                x[0][k] = y[0][k] / norm;
+                x[1][k] = y[1][k] / norm;
+            }
+        }
+        lambda * 1.01
+    }
+
     /// Spectral radius of every mode, free and fully loaded, at every checked spin.
     fn check_stability(&self, p: &TireParams, kn: f64, cn: f64) -> Result<(), CoefficientError> {
         let dt = self.dt.to_f64();
         let omega_max = p.max_speed / p.belt_radius;
+        let contact = self.contact_stiffness(kn);
         for i in 0..=SPIN_CHECKS {
             let spin = omega_max * i as f64 / SPIN_CHECKS as f64;
             for k in 0..N {
                 let n = (k + 1) as f64;
-                let inv_m = self.inv_m[k].to_f64();
-                // The loaded elements: at most their sum on a mode (cos² + sin²/n² <= 1).
-                let loaded = LOADED_FRACTION * M as f64;
-                // Free; loaded; loaded with the belt's tension at its floor (softest).
+                // Free; loaded; loaded with the belt's tension at its floor (softest). The
+                // loaded elements' stiffness and damping are the largest any combination of
+                // the modes sees (`contact_stiffness`), taken explicitly, as the step takes them.
                 let soft = self.fr_floor.to_f64() * self.gt[k].to_f64();
-                let (kl, cl) = (loaded * kn * inv_m, loaded * cn * inv_m);
-                for (kc, cc) in [(0.0, 0.0), (kl, cl), (kl + soft, cl)] {
-                    let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + kc;
+                let (kl, cl) = (contact, contact * cn / kn);
+                for (kc, cc, ks) in [(0.0, 0.0, 0.0), (kl, cl, 0.0), (kl, cl, soft)] {
+                    let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + ks;
                     let ev = mode_eigenvalues(
                         kk,
+                        kc,
                         self.c[k].to_f64(),
                         cc,
                         self.g[k].to_f64() * spin,
@@ -758,7 +811,15 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         let k = n.checked_sub(1).filter(|&k| k < N)?;
         let dt = self.dt.to_f64();
         let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin;
-        let ev = mode_eigenvalues(kk, 0.0, 0.0, self.g[k].to_f64() * spin, n as f64 * spin, dt);
+        let ev = mode_eigenvalues(
+            kk,
+            0.0,
+            0.0,
+            0.0,
+            self.g[k].to_f64() * spin,
+            n as f64 * spin,
+            dt,
+        );
         let f = ev.map(|(re, im)| libm::atan2(im, re) / (crate::TWO_PI * dt));
         Some(if f[0] >= f[1] { f } else { [f[1], f[0]] })
     }
