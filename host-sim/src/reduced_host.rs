@@ -12,7 +12,8 @@ use ringtire::reduced::{
 pub const MAX_SPEED: f64 = 150.0 / 3.6;
 /// Footprint window half-angle of the contact elements, rad.
 pub const FOOTPRINT_HALF_ANGLE: f64 = 0.5;
-/// Damping ratio of the settling coefficients for quasistatic rigs.
+/// Damping ratio of the settling coefficients for quasistatic rigs (halved, then quartered,
+/// then the tire's own, where the constructor refuses it at the rate asked for).
 pub const SETTLE_DAMPING: f64 = 0.5;
 /// The (N, M) pairs the host supports.
 pub const SIZES: [(usize, usize); 6] = [(8, 16), (12, 24), (16, 32), (16, 64), (24, 48), (32, 64)];
@@ -119,10 +120,16 @@ fn make<const N: usize, const M: usize>(
 ) -> Result<Box<dyn ReducedModel>> {
     let dynamic = Coefficients::<f64, N, M>::new(p, rate_hz)
         .map_err(|e| Error::Model(format!("reduced model: {e}")))?;
-    let mut ps = *p;
-    ps.damping_ratios = [SETTLE_DAMPING; 3];
-    let settle = Coefficients::<f64, N, M>::new(&ps, rate_hz)
-        .map_err(|e| Error::Model(format!("reduced model (settling): {e}")))?;
+    // At the lowest rates the step may not take the settling damping explicitly: then half of
+    // it, a quarter, and at last the dynamic coefficients themselves.
+    let settle = [1.0, 0.5, 0.25]
+        .into_iter()
+        .find_map(|f| {
+            let mut ps = *p;
+            ps.damping_ratios = [SETTLE_DAMPING * f; 3];
+            Coefficients::<f64, N, M>::new(&ps, rate_hz).ok()
+        })
+        .unwrap_or_else(|| dynamic.clone());
     Ok(Box::new(Sized_ {
         dynamic,
         settle,
@@ -292,6 +299,22 @@ impl RoadProfile<f64> for DrumRoad<'_> {
 mod tests {
     use super::*;
     use crate::full::{Cleat, CleatShape, Road, Surface};
+
+    /// At the lowest rate the constructor accepts for (12, 24), 2.5 kHz, the settling
+    /// coefficients' heavy damping is refused (the step takes the tread's damping explicitly);
+    /// the rigs then settle with less, and the model still settles under a standing load.
+    #[test]
+    fn the_rigs_settle_at_the_lowest_accepted_rate() {
+        let tire = crate::tire_file::TireFile::load_or_default(None).unwrap();
+        let p = params_from_tire(&tire).unwrap();
+        let mut heavy = p;
+        heavy.damping_ratios = [SETTLE_DAMPING; 3];
+        assert!(Coefficients::<f64, 12, 24>::new(&heavy, 2_500.0).is_err());
+        let mut model = build(&p, 2_500.0, 12, 24).unwrap();
+        let r0 = tire.unloaded_radius.unwrap();
+        let o = settle_at(&mut *model, &FlatRoad, [0.0, r0 - 0.0145], 1.0);
+        assert!(o.fz > 4_000.0 && o.fz < 5_000.0, "{}", o.fz);
+    }
 
     /// The drum's surface as a height over x lies on the full model's drum, whose clearance
     /// is computed in the drum's polar coordinates ([`Road::clearance`]): with no cleat on the
