@@ -824,8 +824,6 @@ impl<T: Float + BlobScalar, const N: usize, const M: usize> Coefficients<T, N, M
 #[allow(clippy::float_cmp, clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::reduced::TireParams;
-    use crate::ring::RingCoefficients;
     use std::string::String;
     use std::vec;
     use std::vec::Vec;
@@ -834,33 +832,8 @@ mod tests {
     const M: usize = 16;
     const RATE: f64 = 10_000.0;
 
-    fn p235() -> TireParams {
-        TireParams {
-            belt_mass: 8.75,
-            belt_radius: 0.371,
-            tread_thickness: 0.021,
-            tread_width: 0.18,
-            ring: RingCoefficients {
-                c_b: 0.0,
-                c_i: 30448.0,
-                c_r: 257_044.0,
-                c_t: 66363.0,
-            },
-            damping_ratios: [0.03, 0.02, 0.02],
-            tread_radial_stiffness: 2.5e8,
-            tread_shear_stiffness: 6e7,
-            tread_radial_damping: 5e4,
-            tread_shear_damping: 2e4,
-            sliding_friction_ratio: 0.8,
-            friction_sliding_velocity: 2.0,
-            wheel_inertia: 1.06,
-            footprint_half_angle: 0.5,
-            max_speed: 41.67,
-        }
-    }
-
     fn coeffs<T: Float + BlobScalar>() -> Coefficients<T, N, M> {
-        Coefficients::new(&p235(), RATE).unwrap()
+        Coefficients::new(&crate::reduced::params::p235(), RATE).unwrap()
     }
 
     fn blob<T: Float + BlobScalar>() -> Vec<u8> {

@@ -695,15 +695,15 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
     /// (rad/s)². Near the footprint's centre every mode is near its crest, so their sum, a dent
     /// under the footprint, carries the loaded elements' stiffness on the modes' combined mass:
     /// up to about N times what one mode carries. Power iteration from a start with every
-    /// mode in it (the matrix is symmetric and positive semi-definite), its Rayleigh quotient
-    /// taken 1 % larger.
+    /// mode in it (the matrix is symmetric and positive semi-definite) until its Rayleigh
+    /// quotient changes by less than 1e-9 of itself (at most 500 rounds), taken 1 % larger.
     fn contact_stiffness(&self, kn: f64) -> f64 {
         let loaded = libm::round(LOADED_FRACTION * M as f64) as usize;
         let first = (M - loaded.min(M)) / 2;
         let scale: [f64; N] = core::array::from_fn(|k| libm::sqrt(self.inv_m[k].to_f64()));
         let mut x = [[1.0f64; N]; 2];
         let mut lambda = 0.0f64;
-        for _ in 0..500 {
+        for round in 0..500 {
             let mut y = [[0.0f64; N]; 2];
             for j in first..(first + loaded).min(M) {
                 let mut s = 0.0;
@@ -727,10 +727,15 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             if !(norm > 0.0 && norm.is_finite() && xx > 0.0) {
                 return if norm == 0.0 { 0.0 } else { f64::INFINITY };
             }
+            let previous = lambda;
             lambda = xy / xx;
             for k in 0..N {
                 x[0][k] = y[0][k] / norm;
                 x[1][k] = y[1][k] / norm;
+            }
+            // Settled: what is left is far below the margin.
+            if round >= 20 && libm::fabs(lambda - previous) <= 1e-9 * lambda {
+                break;
             }
         }
         lambda * 1.01
@@ -836,7 +841,8 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
 #[cfg(test)]
 #[allow(clippy::needless_range_loop, clippy::float_cmp)] // test code: textbook Jacobi
 mod tests {
-    use super::coupling_floor;
+    use super::{Coefficients, LOADED_FRACTION, coupling_floor};
+    use crate::float::Float;
 
     /// Eigenvalues of a small symmetric matrix by cyclic Jacobi rotations (an independent
     /// computation: no Toeplitz structure, no definiteness test).
@@ -932,5 +938,46 @@ mod tests {
         }
         // No coupling: nothing negative.
         assert_eq!(coupling_floor::<M>(&[0.0f64; M], 2.4e5), 0.0);
+    }
+
+    /// The stiffest combination of the modes under the loaded elements, by power iteration,
+    /// against the largest eigenvalue of the explicit matrix `M^−½·K_c·M^−½` by Jacobi
+    /// rotations (the least eigenvalue of its negative): within the 1 % margin above it.
+    /// And it is far above what any one mode carries, the bound the check used before.
+    #[test]
+    fn the_contact_stiffness_is_the_largest_eigenvalue_of_the_loaded_modes() {
+        const N: usize = 8;
+        const M: usize = 16;
+        let c = Coefficients::<f64, N, M>::new(&crate::reduced::params::p235(), 10_000.0).unwrap();
+        let kn = c.kn.to_f64();
+        let loaded = libm::round(LOADED_FRACTION * M as f64) as usize;
+        let first = (M - loaded) / 2;
+        // Coordinates: a_1..a_N, then b_1..b_N.
+        let shape = |i: usize, j: usize| {
+            if i < N { c.cs[i][j] } else { c.sn[i - N][j] }
+        };
+        let mut a = [[0.0f64; 2 * N]; 2 * N];
+        for i in 0..2 * N {
+            for l in 0..2 * N {
+                let s: f64 = (first..first + loaded)
+                    .map(|j| shape(i, j) * shape(l, j))
+                    .sum();
+                let (mi, ml) = (c.inv_m[i % N], c.inv_m[l % N]);
+                a[i][l] = -kn * s * libm::sqrt(mi * ml);
+            }
+        }
+        let largest = -jacobi_eigenvalues(a, 2 * N);
+        let found = c.contact_stiffness(kn);
+        assert!(
+            found >= largest && found <= largest * 1.011,
+            "{found} against {largest}"
+        );
+        let one_mode = (0..N)
+            .map(|k| loaded as f64 * kn * c.inv_m[k])
+            .fold(0.0, f64::max);
+        eprintln!(
+            "contact stiffness {found:.4e} (Jacobi {largest:.4e}), one mode at most {one_mode:.4e} (rad/s)^2"
+        );
+        assert!(largest > 3.0 * one_mode, "{largest} against {one_mode}");
     }
 }

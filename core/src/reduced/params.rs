@@ -159,3 +159,30 @@ impl TireParams {
         Ok(())
     }
 }
+
+/// Parameters near the bundled P235/75R17's, for unit tests.
+#[cfg(test)]
+pub(crate) fn p235() -> TireParams {
+    TireParams {
+        belt_mass: 8.75,
+        belt_radius: 0.371,
+        tread_thickness: 0.021,
+        tread_width: 0.18,
+        ring: RingCoefficients {
+            c_b: 0.0,
+            c_i: 30448.0,
+            c_r: 257_044.0,
+            c_t: 66363.0,
+        },
+        damping_ratios: [0.03, 0.02, 0.02],
+        tread_radial_stiffness: 2.5e8,
+        tread_shear_stiffness: 6e7,
+        tread_radial_damping: 5e4,
+        tread_shear_damping: 2e4,
+        sliding_friction_ratio: 0.8,
+        friction_sliding_velocity: 2.0,
+        wheel_inertia: 1.06,
+        footprint_half_angle: 0.5,
+        max_speed: 41.67,
+    }
+}
