@@ -8,8 +8,8 @@
 )] // test code
 
 use ringtire::reduced::{
-    CoefficientError, Coefficients, Flags, FlatRoad, Input, Output, RoadProfile, Spin, State,
-    TireParams, step,
+    CoefficientError, Coefficients, Flags, FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin,
+    State, TireParams, step,
 };
 use ringtire::{Formulation, Ring, dispersion, hz_to_rad_s, rad_s_to_hz};
 use ringtire_host_sim::reduced_host::params_from_tire;
@@ -265,6 +265,69 @@ fn every_size_at_the_lowest_rate_it_is_accepted_rolls_steadily() {
             assert!(*pp < 0.05 * mean, "{size} at {rate} Hz: {pp} N of {mean} N");
         }
     }
+}
+
+/// `Flags::WINDOW_EDGE` says that an element at either end of the footprint window (0.5 rad
+/// from the bottom, 185 mm of arc) is in contact, where the contact may reach beyond the
+/// elements. Standing at the rigs' 14.5 mm and rolling at 30 km/h the flag stays off. A 60 mm
+/// curb 160 to 300 mm ahead meets the window's front element (the unloaded tread clears the
+/// road there by about 34 mm); a 45 mm one, pushing the belt up, ends its contact one element
+/// inside the window, and a 45 mm block 100 to 150 mm ahead meets only elements inside it.
+/// Pressed 100 mm down, the footprint itself (377 mm long) fills the window.
+#[test]
+fn a_contact_at_the_window_edge_is_flagged() {
+    let (p, r0) = params();
+    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let block = |from: f64, to: f64, height: f64| -> Vec<f64> {
+        (0..400)
+            .map(|i| {
+                let x = f64::from(i) * 1e-3;
+                if (from..to).contains(&x) { height } else { 0.0 }
+            })
+            .collect()
+    };
+    let (tall, low, short) = (
+        block(0.16, 0.30, 0.06),
+        block(0.16, 0.30, 0.045),
+        block(0.10, 0.15, 0.045),
+    );
+    let tall = SampledRoad::new(0.0, 1e-3, &tall).unwrap();
+    let low = SampledRoad::new(0.0, 1e-3, &low).unwrap();
+    let short = SampledRoad::new(0.0, 1e-3, &short).unwrap();
+    let cases: [(&dyn RoadProfile<f64>, f64, bool); 5] = [
+        (&FlatRoad, 0.0145, false),
+        (&short, 0.0145, false),
+        (&low, 0.0145, false),
+        (&tall, 0.0145, true),
+        (&FlatRoad, 0.1, true),
+    ];
+    for (road, deflection, expected) in cases {
+        let mut s = State::<f64, N, M>::rest();
+        let input = Input {
+            spindle_position: [0.0, r0 - deflection],
+            spindle_velocity: [0.0; 2],
+            spin: Spin::Speed(0.0),
+            friction: 1.0,
+            road,
+        };
+        let mut o = step(&c, &mut s, &input);
+        for _ in 0..4_000 {
+            o = step(&c, &mut s, &input);
+        }
+        eprintln!(
+            "deflection {deflection} m: Fz {:.0} N, contact length {:.3} m, flags {:#x}",
+            o.fz, o.contact_length, o.flags.0
+        );
+        assert!(o.flags.has(Flags::CONTACT));
+        assert_eq!(
+            o.flags.has(Flags::WINDOW_EDGE),
+            expected,
+            "{deflection} m, {o:?}"
+        );
+    }
+    let mut edge = false;
+    roll_on_flat(8_000, |_, _, o| edge |= o.flags.has(Flags::WINDOW_EDGE));
+    assert!(!edge);
 }
 
 /// The contact elements move with the belt and are relabelled every element pitch; steady

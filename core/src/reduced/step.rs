@@ -84,6 +84,11 @@ impl Flags {
     pub const NO_ROLLING_RADIUS: u8 = 8;
     /// The tire is in contact with the road.
     pub const CONTACT: u8 = 16;
+    /// An element at either end of the footprint window is in contact: the contact may reach
+    /// beyond the window, where the model has no elements, and the forces then leave out what
+    /// lies there. A wider window (`TireParams::footprint_half_angle`) or a smaller deflection
+    /// is needed.
+    pub const WINDOW_EDGE: u8 = 32;
 
     /// Whether a flag is set.
     #[must_use]
@@ -1110,6 +1115,12 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
     }
     if contacts > 0 {
         flags |= Flags::CONTACT;
+    }
+    // An element at either end of the window in contact: its load is set (a contact's radial
+    // force is never zero: its normal force is positive and the belt normal near radial).
+    if s.load.first().is_some_and(|f| *f != T::ZERO) || s.load.last().is_some_and(|f| *f != T::ZERO)
+    {
+        flags |= Flags::WINDOW_EDGE;
     }
     // Generalised forces from the grid at φ_j to the one at φ_j + δ: Q_a = cos nδ·qa −
     // sin nδ·qb, Q_b = cos nδ·qb + sin nδ·qa.
