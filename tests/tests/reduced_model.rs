@@ -68,11 +68,11 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
     // The default needs 3 kHz: below it the loaded elements' stiffness, which the step takes
     // explicitly, is too much for the stiffest combination of its modes (a dent under the
     // footprint; at 1.75 kHz, accepted before that combination was checked, (12, 24) rang by
-    // 3.9 kN peak to peak rolling at 5 km/h, measured; see the test below). (6, 12) is refused at 1 kHz on that
-    // count too; at 1.5-1.75 kHz its tread would need more radial damping than the bundled
-    // 5.0e4 N s/m^3 under the residual coupling's lag (with that check bypassed it rings by
-    // 410-560 N at 1.25-1.5 kHz); it is accepted from 2 kHz. (4, 16) is refused at any rate:
-    // its residual coupling between elements would not settle.
+    // 3.9 kN peak to peak rolling at 5 km/h, measured; see the test below). (6, 12) is
+    // refused at 1 kHz on that count too; at 1.5-1.75 kHz its tread would need more radial
+    // damping than the bundled 5.0e4 N s/m^3 under the residual coupling's lag (with that
+    // check bypassed it rings by 410-560 N at 1.25-1.5 kHz); it is accepted from 2 kHz.
+    // (4, 16) is refused at any rate: its residual coupling between elements would not settle.
     assert!(Coefficients::<f64, N, M>::new(&p, 3_000.0).is_ok());
     assert!(matches!(
         Coefficients::<f64, N, M>::new(&p, 2_750.0),
@@ -120,19 +120,48 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
     }
 }
 
-/// Rolls the default model free at 5 km/h on a flat road with tire `p` at `rate_hz` for 1 s,
-/// as [`roll_on_flat`], and returns Fz's peak-to-peak over the last 0.2 s, N.
-fn fz_ripple_rolling_slowly(p: &TireParams, r0: f64, rate_hz: f64) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let steps = rate_hz as u32;
-    roll_with::<N, M>(p, r0, rate_hz, 5.0, &FlatRoad, steps, |i, _, o| {
-        if f64::from(i) >= 0.8 * rate_hz {
-            assert!(o.flags.has(Flags::CONTACT));
-            lo = lo.min(o.fz);
-            hi = hi.max(o.fz);
+/// Fz over the last 0.2 s of a run of size (NN, MM) rolling free on a flat road, as
+/// [`roll_with`]: its peak to peak and mean (N), whether every step of those 0.2 s was in
+/// contact, and whether any step of the run reset the state.
+struct FzTail {
+    peak_to_peak: f64,
+    mean: f64,
+    in_contact: bool,
+    reset: bool,
+}
+
+/// Rolls size (NN, MM) with tire `p` at `rate_hz` and `kmh` for `seconds`; see [`FzTail`].
+fn fz_tail<const NN: usize, const MM: usize>(
+    p: &TireParams,
+    r0: f64,
+    rate_hz: f64,
+    kmh: f64,
+    seconds: f64,
+) -> FzTail {
+    let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
+    let (mut in_contact, mut reset) = (true, false);
+    let steps = (seconds * rate_hz) as u32;
+    roll_with::<NN, MM>(p, r0, rate_hz, kmh, &FlatRoad, steps, |i, _, o| {
+        reset |= o.flags.has(Flags::STATE_RESET);
+        if f64::from(i) >= (seconds - 0.2) * rate_hz {
+            in_contact &= o.flags.has(Flags::CONTACT);
+            (lo, hi, sum, count) = (lo.min(o.fz), hi.max(o.fz), sum + o.fz, count + 1.0);
         }
     });
-    hi - lo
+    FzTail {
+        peak_to_peak: hi - lo,
+        mean: sum / count,
+        in_contact,
+        reset,
+    }
+}
+
+/// Fz's peak to peak over the last 0.2 s of 1 s rolling the default size free at 5 km/h
+/// with tire `p` at `rate_hz`, N; every one of those steps in contact.
+fn fz_ripple_rolling_slowly(p: &TireParams, r0: f64, rate_hz: f64) -> f64 {
+    let tail = fz_tail::<N, M>(p, r0, rate_hz, 5.0, 1.0);
+    assert!(tail.in_contact);
+    tail.peak_to_peak
 }
 
 /// The residual flexibility between elements is applied from the previous step's loads. That
@@ -220,18 +249,9 @@ fn ripple_at_lowest_rate<const NN: usize, const MM: usize>(
     let ripple = speeds
         .iter()
         .map(|&kmh| {
-            let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
-            let steps = (1.5 * rate) as u32;
-            roll_with::<NN, MM>(p, r0, rate, kmh, &FlatRoad, steps, |i, _, o| {
-                assert!(
-                    !o.flags.has(Flags::STATE_RESET),
-                    "({NN}, {MM}) at {rate} Hz, {kmh} km/h"
-                );
-                if f64::from(i) >= 1.3 * rate {
-                    (lo, hi, sum, count) = (lo.min(o.fz), hi.max(o.fz), sum + o.fz, count + 1.0);
-                }
-            });
-            (hi - lo, sum / count)
+            let tail = fz_tail::<NN, MM>(p, r0, rate, kmh, 1.5);
+            assert!(!tail.reset, "({NN}, {MM}) at {rate} Hz, {kmh} km/h");
+            (tail.peak_to_peak, tail.mean)
         })
         .collect();
     (rate, ripple)
@@ -303,17 +323,7 @@ fn a_contact_at_the_window_edge_is_flagged() {
     ];
     for (road, deflection, expected) in cases {
         let mut s = State::<f64, N, M>::rest();
-        let input = Input {
-            spindle_position: [0.0, r0 - deflection],
-            spindle_velocity: [0.0; 2],
-            spin: Spin::Speed(0.0),
-            friction: 1.0,
-            road,
-        };
-        let mut o = step(&c, &mut s, &input);
-        for _ in 0..4_000 {
-            o = step(&c, &mut s, &input);
-        }
+        let o = stand(&c, &mut s, road, r0 - deflection, 4_001);
         eprintln!(
             "deflection {deflection} m: Fz {:.0} N, contact length {:.3} m, flags {:#x}",
             o.fz, o.contact_length, o.flags.0
@@ -472,19 +482,30 @@ fn settle<T: ringtire::float::Float>(
     z: f64,
     steps: usize,
 ) -> f64 {
-    let road = FlatRoad;
+    stand(c, s, &FlatRoad, z, steps).fz.to_f64()
+}
+
+/// `steps` steps standing (no spin, friction 1) with the spindle at height `z` over `road`;
+/// the last step's output.
+fn stand<T: ringtire::float::Float>(
+    c: &Coefficients<T, N, M>,
+    s: &mut State<T, N, M>,
+    road: &dyn RoadProfile<T>,
+    z: f64,
+    steps: usize,
+) -> Output<T> {
     let input = Input {
         spindle_position: [T::ZERO, T::from_f64(z)],
         spindle_velocity: [T::ZERO; 2],
         spin: Spin::Speed(T::ZERO),
         friction: T::ONE,
-        road: &road,
+        road,
     };
-    let mut fz = 0.0;
+    let mut o = Output::default();
     for _ in 0..steps {
-        fz = step(c, s, &input).fz.to_f64();
+        o = step(c, s, &input);
     }
-    fz
+    o
 }
 
 #[test]

@@ -688,6 +688,13 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
         Ok(coeffs)
     }
 
+    /// The elements the stability check loads: the middle [`LOADED_FRACTION`] of the window.
+    fn loaded_elements() -> core::ops::Range<usize> {
+        let loaded = (libm::round(LOADED_FRACTION * M as f64) as usize).min(M);
+        let first = (M - loaded) / 2;
+        first..first + loaded
+    }
+
     /// The largest stiffness per unit modal mass that the loaded elements (the middle
     /// [`LOADED_FRACTION`] of the window, each `kn` along the radius) put on any combination of
     /// the flexible modes: the largest eigenvalue of `M^−½·K_c·M^−½`, `K_c = kn·Σ_j φ_j·φ_jᵀ`
@@ -698,14 +705,12 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
     /// mode in it (the matrix is symmetric and positive semi-definite) until its Rayleigh
     /// quotient changes by less than 1e-9 of itself (at most 500 rounds), taken 1 % larger.
     fn contact_stiffness(&self, kn: f64) -> f64 {
-        let loaded = libm::round(LOADED_FRACTION * M as f64) as usize;
-        let first = (M - loaded.min(M)) / 2;
         let scale: [f64; N] = core::array::from_fn(|k| libm::sqrt(self.inv_m[k].to_f64()));
         let mut x = [[1.0f64; N]; 2];
         let mut lambda = 0.0f64;
         for round in 0..500 {
             let mut y = [[0.0f64; N]; 2];
-            for j in first..(first + loaded).min(M) {
+            for j in Self::loaded_elements() {
                 let mut s = 0.0;
                 for k in 0..N {
                     s += scale[k]
@@ -841,12 +846,13 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
 #[cfg(test)]
 #[allow(clippy::needless_range_loop, clippy::float_cmp)] // test code: textbook Jacobi
 mod tests {
-    use super::{Coefficients, LOADED_FRACTION, coupling_floor};
+    use super::{Coefficients, coupling_floor};
     use crate::float::Float;
 
-    /// Eigenvalues of a small symmetric matrix by cyclic Jacobi rotations (an independent
-    /// computation: no Toeplitz structure, no definiteness test).
-    fn jacobi_eigenvalues<const K: usize>(mut a: [[f64; K]; K], n: usize) -> f64 {
+    /// The least eigenvalue of the leading `n × n` block of a small symmetric matrix, by
+    /// cyclic Jacobi rotations (an independent computation: no Toeplitz structure, no
+    /// definiteness test).
+    fn jacobi_least_eigenvalue<const K: usize>(mut a: [[f64; K]; K], n: usize) -> f64 {
         for _ in 0..100 {
             let mut off = 0.0;
             for i in 0..n {
@@ -887,8 +893,9 @@ mod tests {
 
     /// The floor lies at or below the least eigenvalue of `kn·C` over every run of
     /// neighbouring elements and over scattered subsets, and within 3e-9 (relative to the
-    /// kernel's size) of the whole window's least eigenvalue, for kernels of both signs. (The floor is taken 1e-9
-    /// of the Gershgorin radius, `2·scale` here, below the bisection's result.)
+    /// kernel's size) of the whole window's least eigenvalue, for kernels of both signs. (The
+    /// floor is taken 1e-9 of the Gershgorin radius, `2·scale` here, below the bisection's
+    /// result.)
     #[test]
     fn the_coupling_floor_bounds_the_eigenvalues_of_every_subset_of_elements() {
         const M: usize = 20;
@@ -919,7 +926,7 @@ mod tests {
                 a
             };
             let all: [usize; M] = core::array::from_fn(|i| i);
-            let whole = jacobi_eigenvalues(matrix(&all), M);
+            let whole = jacobi_least_eigenvalue(matrix(&all), M);
             assert!(floor <= whole, "case {case}: floor {floor} above {whole}");
             assert!(
                 whole - floor < 3e-9 * scale,
@@ -928,12 +935,12 @@ mod tests {
             for len in 2..M {
                 for start in 0..=(M - len) {
                     let run: [usize; M] = core::array::from_fn(|i| (start + i).min(M - 1));
-                    let least = jacobi_eigenvalues(matrix(&run[..len]), len);
+                    let least = jacobi_least_eigenvalue(matrix(&run[..len]), len);
                     assert!(floor <= least, "case {case}: run {start}+{len}");
                 }
             }
             let scattered = [0, 2, 3, 7, 11, 12, 13, 19];
-            let least = jacobi_eigenvalues(matrix(&scattered), scattered.len());
+            let least = jacobi_least_eigenvalue(matrix(&scattered), scattered.len());
             assert!(floor <= least, "case {case}: scattered");
         }
         // No coupling: nothing negative.
@@ -950,8 +957,7 @@ mod tests {
         const M: usize = 16;
         let c = Coefficients::<f64, N, M>::new(&crate::reduced::params::p235(), 10_000.0).unwrap();
         let kn = c.kn.to_f64();
-        let loaded = libm::round(LOADED_FRACTION * M as f64) as usize;
-        let first = (M - loaded) / 2;
+        let loaded = Coefficients::<f64, N, M>::loaded_elements();
         // Coordinates: a_1..a_N, then b_1..b_N.
         let shape = |i: usize, j: usize| {
             if i < N { c.cs[i][j] } else { c.sn[i - N][j] }
@@ -959,21 +965,19 @@ mod tests {
         let mut a = [[0.0f64; 2 * N]; 2 * N];
         for i in 0..2 * N {
             for l in 0..2 * N {
-                let s: f64 = (first..first + loaded)
-                    .map(|j| shape(i, j) * shape(l, j))
-                    .sum();
+                let s: f64 = loaded.clone().map(|j| shape(i, j) * shape(l, j)).sum();
                 let (mi, ml) = (c.inv_m[i % N], c.inv_m[l % N]);
                 a[i][l] = -kn * s * libm::sqrt(mi * ml);
             }
         }
-        let largest = -jacobi_eigenvalues(a, 2 * N);
+        let largest = -jacobi_least_eigenvalue(a, 2 * N);
         let found = c.contact_stiffness(kn);
         assert!(
             found >= largest && found <= largest * 1.011,
             "{found} against {largest}"
         );
         let one_mode = (0..N)
-            .map(|k| loaded as f64 * kn * c.inv_m[k])
+            .map(|k| loaded.len() as f64 * kn * c.inv_m[k])
             .fold(0.0, f64::max);
         eprintln!(
             "contact stiffness {found:.4e} (Jacobi {largest:.4e}), one mode at most {one_mode:.4e} (rad/s)^2"
