@@ -185,6 +185,11 @@ pub struct RigCommon {
     /// Step rate of the reduced model [Hz] (with --model reduced).
     #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
     pub rate_hz: f64,
+    /// Half-angle of the reduced model's footprint window [rad]: its M contact elements are
+    /// spread over it, under the spindle (with --model reduced). A contact that reaches its
+    /// ends is warned of.
+    #[arg(long, value_name = "RAD", default_value_t = crate::reduced_host::FOOTPRINT_HALF_ANGLE)]
+    pub window_half_angle: f64,
     /// Time step [s], e.g. "10 us" (default: 10 us, or 80 % of the stability limit if smaller).
     #[arg(long, value_name = "S")]
     pub dt: Option<String>,

@@ -410,6 +410,55 @@ fn rig_errors_are_clear() {
     fails_with(&ringtire(&["modal", "--segments", "4"]), &["--segments"]);
 }
 
+/// A 60 mm block reaches the reduced model's footprint window edge at the rigs' default window
+/// (±0.5 rad): the rig says so on stderr and in its JSON. A window of ±0.7 rad holds that
+/// contact, and its forces differ (the narrow window left part of the contact out); the 10 mm
+/// cleat stays inside the default window.
+#[test]
+fn the_cleat_rig_warns_when_the_contact_reaches_the_window_edge() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["cleat", "--model", "reduced", "--speed-kmh", "20", "--json"];
+        args.extend_from_slice(extra);
+        let o = ringtire(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        let r = j["runs"][0].clone();
+        (
+            stderr(&o),
+            r["window_edge_steps"].as_u64().expect("steps"),
+            r,
+        )
+    };
+    let block = ["--profile", "rectangular", "--cleat-size", "60mm"];
+    let (e, steps, narrow) = run(&block);
+    assert!(steps > 0, "no window-edge step under a 60 mm block");
+    assert!(
+        e.contains(
+            "warning: reduced model, 20 km/h: the contact reached an end of the footprint window"
+        ) && e.contains("--window-half-angle"),
+        "{e}"
+    );
+    assert!(narrow["window_edge_first_s"].as_f64().is_some());
+    let (e, steps, wide) = run(&[&block[..], &["--window-half-angle", "0.7"]].concat());
+    assert_eq!(steps, 0, "{e}");
+    assert!(!e.contains("footprint window"), "{e}");
+    assert!(wide["window_edge_first_s"].is_null());
+    let (fz_narrow, fz_wide) = (
+        narrow["fz_max_n"].as_f64().expect("fz"),
+        wide["fz_max_n"].as_f64().expect("fz"),
+    );
+    assert!(
+        (fz_narrow - fz_wide).abs() > 0.02 * fz_wide,
+        "Fz max {fz_narrow} N at 0.5 rad and {fz_wide} N at 0.7 rad"
+    );
+    let (e, steps, _) = run(&[]);
+    assert_eq!(steps, 0, "{e}");
+    fails_with(
+        &ringtire(&["cleat", "--model", "reduced", "--window-half-angle", "2"]),
+        &["--window-half-angle", "pi/2"],
+    );
+}
+
 #[test]
 fn rig_csv_has_the_documented_columns() {
     let dir = std::env::temp_dir().join(format!("ringtire-csv-{}", std::process::id()));

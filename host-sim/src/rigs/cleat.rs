@@ -51,6 +51,9 @@ pub struct CleatRun {
     pub steady: [f64; 2],
     /// Effective rolling radius before the cleat, m.
     pub rolling_radius: f64,
+    /// The reduced model's steps whose contact reached an end of its footprint window, with
+    /// the first one's time (s, as `samples`); over the whole run, run-in included.
+    pub window_edge: super::WindowEdge,
 }
 
 /// The spectral analysis of a run.
@@ -235,6 +238,7 @@ pub fn run_speed(
         samples,
         steady: [sx / c, sz / c],
         rolling_radius: speed / (sw / c),
+        window_edge: super::WindowEdge::default(),
     })
 }
 
@@ -607,6 +611,7 @@ pub fn run(args: &CleatArgs) -> Result<()> {
             "fz_max_n": a.extremes[0], "fz_min_n": a.extremes[1], "fx_max_n": a.extremes[2], "fx_min_n": a.extremes[3],
             "steady_fx_n": r.steady[0], "steady_fz_n": r.steady[1],
             "rolling_radius_m": r.rolling_radius,
+            "window_edge_steps": r.window_edge.steps, "window_edge_first_s": r.window_edge.first,
         });
         if let (Some(o), Some(obj)) = (&orbit, j.as_object_mut()) {
             let (_, rot, ratio) = r.orbit(o[0], o[1])?;
@@ -620,6 +625,17 @@ pub fn run(args: &CleatArgs) -> Result<()> {
         analyses.push(a);
     }
     out.human(&t.render());
+    for r in &runs {
+        let what = format!("{:.0} km/h", r.speed * 3.6);
+        if let Some(w) = r.window_edge.warning(&what, "step", |t| {
+            format!(
+                "at {:+.1} ms from the cleat's passage under the wheel centre",
+                t * 1e3
+            )
+        }) {
+            out.warn(&w);
+        }
+    }
     if let Some(o) = &orbit {
         for r in &runs {
             let (_, rot, ratio) = r.orbit(o[0], o[1])?;

@@ -351,6 +351,10 @@ pub struct SizeAgreement {
     pub cleat: Vec<CleatAgreement>,
     /// The reduced model's cleat runs, one per speed, as `cleat`.
     pub cleat_runs: Vec<CleatRun>,
+    /// The reduced model's steps, over its envelopment and cleat runs, whose contact reached
+    /// an end of its footprint window ([`ringtire::reduced::Flags::WINDOW_EDGE`]); where
+    /// nonzero, its forces there leave part of the contact out.
+    pub window_edge_steps: usize,
 }
 
 impl SizeAgreement {
@@ -395,12 +399,15 @@ pub fn size_agreement(
     let mut su = ReducedSetup::new(tire.clone(), model)?;
     let fs = full.at_preload;
     let rs = red::at_preload(&mut su, 4450.0)?;
+    let mut window_edge_steps = 0;
     let envelop = full
         .envelop
         .iter()
         .map(|f| {
-            red::envelop_one(&mut su, f.preload, 0.014, 0.5)
-                .map(|r| (f.preload, max_curve_diff(f, &r)))
+            red::envelop_one(&mut su, f.preload, 0.014, 0.5).map(|r| {
+                window_edge_steps += r.window_edge.steps;
+                (f.preload, max_curve_diff(f, &r))
+            })
         })
         .collect::<Result<_>>()?;
     let cleat_runs = full
@@ -408,6 +415,10 @@ pub fn size_agreement(
         .iter()
         .map(|f| red::cleat_run_on(&mut su, full.surface, 4450.0, &CLEAT, f.speed))
         .collect::<Result<Vec<_>>>()?;
+    window_edge_steps += cleat_runs
+        .iter()
+        .map(|r| r.window_edge.steps)
+        .sum::<usize>();
     let cleat = full
         .cleat
         .iter()
@@ -422,6 +433,7 @@ pub fn size_agreement(
         envelop,
         cleat,
         cleat_runs,
+        window_edge_steps,
     })
 }
 
@@ -525,7 +537,14 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             "envelop_max_ratio_diff": a.envelop.iter().map(|(p, d)| json!({"preload_n": p, "max_abs_diff": d})).collect::<Vec<Value>>(),
             "cleat": cl.iter().map(CleatAgreement::json).collect::<Vec<Value>>(),
             "within_thresholds": ok,
+            "window_edge_steps": a.window_edge_steps,
         }));
+        if a.window_edge_steps > 0 {
+            out.warn(&format!(
+                "reduced model {n}:{m}: the contact reached an end of the footprint window in {} steps of its envelopment and cleat runs; its forces there leave part of the contact out",
+                a.window_edge_steps
+            ));
+        }
     }
     out.human(&t.render());
     out.human("thresholds: stiffness 3 %, contact length 5 %, envelopment 0.05, NRMSE 10 %, peaks 3 Hz, peak forces 10 %");
@@ -557,6 +576,7 @@ mod tests {
             samples,
             steady: [0.0, 4450.0],
             rolling_radius: 0.371,
+            window_edge: crate::rigs::WindowEdge::default(),
         }
     }
 

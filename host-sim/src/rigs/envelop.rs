@@ -36,6 +36,9 @@ pub struct Envelopment {
     pub fz: Vec<f64>,
     /// Longitudinal force, N, one per bin.
     pub fx: Vec<f64>,
+    /// The reduced model's steps whose contact reached an end of its footprint window, with
+    /// the wheel centre's position relative to the cleat (m, as `x`) at the first.
+    pub window_edge: super::WindowEdge,
 }
 
 /// Summary figures of one curve.
@@ -169,6 +172,7 @@ pub fn run_one(model: &mut FullModel, preload: f64, h: f64, speed: f64) -> Resul
         x,
         fz,
         fx,
+        window_edge: super::WindowEdge::default(),
     })
 }
 
@@ -240,9 +244,18 @@ pub fn run(args: &EnvelopArgs) -> Result<()> {
             "preload_n": c.preload, "fz0_n": c.fz0, "deflection_m": c.deflection,
             "peak_ratio": m.peak_ratio, "centre_ratio": m.centre_ratio, "centre_minimum": m.centre_minimum,
             "x_m": c.x, "fz_n": c.fz, "fx_n": c.fx,
+            "window_edge_steps": c.window_edge.steps, "window_edge_first_x_m": c.window_edge.first,
         }));
     }
     out.human(&t.render());
+    for c in &curves {
+        let what = format!("{:.0} N", c.preload);
+        if let Some(w) = c.window_edge.warning(&what, "step", |x| {
+            format!("with the wheel centre at {:+.0} mm from the cleat", x * 1e3)
+        }) {
+            out.warn(&w);
+        }
+    }
     out.human("paper (Figs. 10, 11): above 180 % at 2670 N; a local minimum with the cleat at the centre from 6230 N; near 100 % at high load");
     out.json(&json!({ "tire": tire_name, "cleat_m": h, "speed_m_s": args.speed, "preloads": js }));
     if let Some(path) = &args.rig.csv {

@@ -17,6 +17,7 @@ use crate::error::{Error, Result};
 use crate::full::{FullModel, FullParams, ModelOptions};
 use crate::tire_file::TireFile;
 use crate::units::{self, Dimension};
+use ringtire::reduced::{Flags, Output};
 use std::path::Path;
 
 /// The tire and the full model a rig runs on.
@@ -42,6 +43,43 @@ pub fn setup(rig: &RigCommon, options: ModelOptions) -> Result<RigSetup> {
         .transpose()?;
     let model = FullModel::new(params, ModelOptions { dt, ..options })?;
     Ok(RigSetup { tire, model })
+}
+
+/// The steps of a reduced-model run whose contact reached an end of the footprint window
+/// ([`Flags::WINDOW_EDGE`]). The contact may then reach past the model's elements, where it
+/// sees no road, so the forces leave out what lies there. Always empty for the full model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WindowEdge {
+    /// Steps flagged.
+    pub steps: usize,
+    /// Where the rig was at the first of them: a cleat run's time (s, 0 with the cleat under
+    /// the wheel centre), an envelopment's wheel centre relative to the cleat (m), a static
+    /// point's deflection (m).
+    pub first: Option<f64>,
+}
+
+impl WindowEdge {
+    /// Counts `out` if it carries the flag, `at` being where the rig is.
+    pub fn record(&mut self, out: &Output<f64>, at: f64) {
+        if out.flags.has(Flags::WINDOW_EDGE) {
+            self.steps += 1;
+            self.first.get_or_insert(at);
+        }
+    }
+
+    /// The warning for a user, if any step was flagged: `what` names the run, `unit` what was
+    /// counted (`"step"`, or `"settled point"` for a static sweep), and `first` puts the first
+    /// flagged position in words.
+    #[must_use]
+    pub fn warning(&self, what: &str, unit: &str, first: impl Fn(f64) -> String) -> Option<String> {
+        let at = self.first?;
+        Some(format!(
+            "reduced model, {what}: the contact reached an end of the footprint window in {} {unit}{} (the first {}); the model has no contact elements beyond it, so the forces leave out any contact there. Widen the window (--window-half-angle; the rigs' default is 0.5 rad) or lower the deflection or the road feature",
+            self.steps,
+            if self.steps == 1 { "" } else { "s" },
+            first(at)
+        ))
+    }
 }
 
 /// A time-history table for CSV output.

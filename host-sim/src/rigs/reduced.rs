@@ -15,8 +15,8 @@ use crate::full::{Cleat, CleatShape, Surface};
 use crate::reduced_host::{self, DrumRoad, ReducedModel};
 use crate::tire_file::TireFile;
 use ringtire::reduced::{
-    Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, Output, RoadProfile, SampledRoad, Spin,
-    State, TireParams, step,
+    Coefficients, DEFAULT_M, DEFAULT_N, Flags, FlatRoad, Input, Output, RoadProfile, SampledRoad,
+    Spin, State, TireParams, step,
 };
 
 /// The tire and the reduced model a rig runs on.
@@ -58,7 +58,17 @@ impl ReducedSetup {
 /// File errors, missing data, an unsupported size, a bad rate or unstable coefficients.
 pub fn setup(rig: &RigCommon) -> Result<ReducedSetup> {
     let tire = TireFile::load_or_default(rig.tire.as_deref())?;
-    let p = reduced_host::params_from_tire(&tire)?;
+    let a = rig.window_half_angle;
+    if !(a.is_finite() && a > 0.0 && a < std::f64::consts::FRAC_PI_2) {
+        return Err(Error::option(
+            "--window-half-angle",
+            "must be in (0, pi/2) rad",
+        ));
+    }
+    let p = TireParams {
+        footprint_half_angle: a,
+        ..reduced_host::params_from_tire(&tire)?
+    };
     let model = reduced_host::build(&p, rig.rate_hz, rig.modes, rig.elements)?;
     ReducedSetup::new(tire, model)
 }
@@ -104,6 +114,7 @@ pub fn sweep(su: &mut ReducedSetup, step: f64, max_load: f64) -> Result<Vec<Stat
             fz: o.fz,
             contact_length: o.contact_length,
             footprint_stiffness: f64::NAN,
+            window_edge: o.flags.has(Flags::WINDOW_EDGE),
         });
         if o.fz >= max_load {
             return Ok(pts);
@@ -197,6 +208,7 @@ pub fn envelop_one(
     let mut next = BIN;
     let mut t = 0.0;
     let z = su.r0 - d;
+    let mut window_edge = super::WindowEdge::default();
     // Spin up gently with the free wheel: start at the rolling speed.
     loop {
         let xs = speed * t;
@@ -215,6 +227,7 @@ pub fn envelop_one(
             road: &road as &dyn RoadProfile<f64>,
         };
         let out = model.step(&input);
+        window_edge.record(&out, xs - xc);
         sz += out.fz;
         sx += out.fx;
         n += 1;
@@ -237,6 +250,7 @@ pub fn envelop_one(
         x,
         fz,
         fx,
+        window_edge,
     })
 }
 
@@ -299,6 +313,7 @@ pub fn cleat_run_on(
     let settle_steps = (SETTLE / dt).round() as usize;
     let mut samples = Vec::with_capacity(steps / every + 1);
     let (mut sx, mut sz, mut sw, mut cnt) = (0.0, 0.0, 0.0, 0usize);
+    let mut window_edge = super::WindowEdge::default();
     model.start_rolling(speed / re, [vs, 0.0]);
     for i in 0..steps {
         model.set_settling(i < settle_steps);
@@ -318,6 +333,7 @@ pub fn cleat_run_on(
             road,
         });
         let tr = t + dt - cleat::LEAD;
+        window_edge.record(&out, tr);
         if (-0.2..-0.1).contains(&tr) {
             sx += out.fx;
             sz += out.fz;
@@ -335,6 +351,7 @@ pub fn cleat_run_on(
         samples,
         steady: [sx / c, sz / c],
         rolling_radius: speed / (sw / c),
+        window_edge,
     })
 }
 

@@ -21,6 +21,9 @@ pub struct StaticPoint {
     pub contact_length: f64,
     /// Footprint shear stiffness (tread elements in stick), N/m.
     pub footprint_stiffness: f64,
+    /// The reduced model's settled contact reaches an end of its footprint window
+    /// ([`ringtire::reduced::Flags::WINDOW_EDGE`]); always false for the full model.
+    pub window_edge: bool,
 }
 
 /// The result at the preload.
@@ -66,6 +69,7 @@ pub fn sweep(model: &mut FullModel, step: f64, max_load: f64) -> Result<Vec<Stat
             fz: o.fz,
             contact_length: o.contact_length,
             footprint_stiffness: o.stick_shear_stiffness,
+            window_edge: false,
         });
         pb.inc(1);
         if o.fz >= max_load {
@@ -178,6 +182,16 @@ pub fn run(args: &StaticArgs) -> Result<()> {
         ]);
     }
     out.human(&t.render());
+    let mut window_edge = super::WindowEdge::default();
+    for q in pts.iter().filter(|q| q.window_edge) {
+        window_edge.steps += 1;
+        window_edge.first.get_or_insert(q.deflection);
+    }
+    if let Some(w) = window_edge.warning("load-deflection sweep", "settled point", |d| {
+        format!("at {:.1} mm of deflection", d * 1e3)
+    }) {
+        out.warn(&w);
+    }
     out.human(&format!(
         "at {:.0} N: deflection {:.2} mm, vertical stiffness {:.1} kN/m, contact length {:.1} mm, footprint shear stiffness KFP {:.3e} N/m",
         p.load,
@@ -192,6 +206,7 @@ pub fn run(args: &StaticArgs) -> Result<()> {
         "tire": tire_name,
         "sweep": pts.iter().map(|q| json!({
             "deflection_m": q.deflection, "fz_n": q.fz, "contact_length_m": q.contact_length, "footprint_stiffness_n_m": q.footprint_stiffness,
+            "window_edge": q.window_edge,
         })).collect::<Vec<_>>(),
         "preload": {
             "fz_n": p.load, "deflection_m": p.deflection, "vertical_stiffness_n_m": p.stiffness,
