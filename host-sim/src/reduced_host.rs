@@ -5,7 +5,8 @@ use crate::error::{Error, Result};
 use crate::full::FullParams;
 use crate::tire_file::TireFile;
 use ringtire::reduced::{
-    Coefficients, FlatRoad, Input, Output, RoadProfile, Spin, State, TireParams, step,
+    CoefficientError, Coefficients, FlatRoad, Input, Output, RoadProfile, Spin, State, TireParams,
+    step,
 };
 
 /// The highest speed the reduced model's coefficients are checked for: 150 km/h, m/s.
@@ -114,12 +115,66 @@ impl<const N: usize, const M: usize> ReducedModel for Sized_<N, M> {
     }
 }
 
+/// The least step rate (Hz, a multiple of 10) at which the coefficients of size `(N, M)` are
+/// accepted for `p`, found by bisection over the supported rates
+/// ([`ringtire::reduced::coefficients::RATE_RANGE_HZ`]), or `None` if none is. Each try builds
+/// the coefficients (about 5 ms at the default size). The constructor's checks become easier
+/// to pass as the step shrinks, so the rates above the one found are accepted too; the one
+/// returned is checked.
+#[must_use]
+pub fn least_rate<const N: usize, const M: usize>(p: &TireParams) -> Option<f64> {
+    let ok = |rate: f64| Coefficients::<f64, N, M>::new(p, rate).is_ok();
+    let (lowest, highest) = ringtire::reduced::coefficients::RATE_RANGE_HZ;
+    if ok(lowest) {
+        return Some(lowest);
+    }
+    if !ok(highest) {
+        return None;
+    }
+    // Refused at `lo`, accepted at `hi`, both multiples of 10 Hz.
+    let (mut lo, mut hi) = (lowest, highest);
+    while hi - lo > 10.0 {
+        let mid = (0.05 * (lo + hi)).floor() * 10.0;
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// The reduced model's constructor error, for a user: where the rate is the trouble, with the
+/// least rate this tire and size take.
+fn coefficient_error<const N: usize, const M: usize>(
+    p: &TireParams,
+    e: &CoefficientError,
+) -> String {
+    match e {
+        CoefficientError::Unstable { .. } | CoefficientError::TreadDamping { .. } => {
+            match least_rate::<N, M>(p) {
+                Some(r) => {
+                    format!("{e} (this tire at N = {N}, M = {M} is accepted from {r:.0} Hz)")
+                }
+                None => format!(
+                    "{e} (this tire at N = {N}, M = {M} is refused at every supported rate)"
+                ),
+            }
+        }
+        _ => e.to_string(),
+    }
+}
+
 fn make<const N: usize, const M: usize>(
     p: &TireParams,
     rate_hz: f64,
 ) -> Result<Box<dyn ReducedModel>> {
-    let dynamic = Coefficients::<f64, N, M>::new(p, rate_hz)
-        .map_err(|e| Error::Model(format!("reduced model: {e}")))?;
+    let dynamic = Coefficients::<f64, N, M>::new(p, rate_hz).map_err(|e| {
+        Error::Model(format!(
+            "reduced model: {}",
+            coefficient_error::<N, M>(p, &e)
+        ))
+    })?;
     // At the lowest rates the step may not take the settling damping explicitly: then half of
     // it, a quarter, and at last the dynamic coefficients themselves.
     let settle = [1.0, 0.5, 0.25]
@@ -299,6 +354,30 @@ impl RoadProfile<f64> for DrumRoad<'_> {
 mod tests {
     use super::*;
     use crate::full::{Cleat, CleatShape, Road, Surface};
+
+    /// `least_rate` against the constructor: accepted there, refused 10 Hz lower.
+    #[test]
+    fn the_least_rate_is_accepted_and_ten_hertz_less_is_not() {
+        let tire = TireFile::load_or_default(None).unwrap();
+        let p = params_from_tire(&tire).unwrap();
+        fn check(least: Option<f64>, ok: impl Fn(f64) -> bool) {
+            let r = least.unwrap();
+            assert!(ok(r) && !ok(r - 10.0), "{r} Hz");
+            // The conformance tests' bounds: (12, 24) from 2.25-2.5 kHz, (16, 64) 2.75-3 kHz.
+            assert!((2_250.0..=3_000.0).contains(&r), "{r} Hz");
+        }
+        check(least_rate::<12, 24>(&p), |r| {
+            Coefficients::<f64, 12, 24>::new(&p, r).is_ok()
+        });
+        check(least_rate::<16, 64>(&p), |r| {
+            Coefficients::<f64, 16, 64>::new(&p, r).is_ok()
+        });
+        // A tread with 100 N s/m^3 of radial damping is refused at every supported rate (the
+        // least at 50 kHz is about 490 N s/m^3 at (16, 64)).
+        let mut soft = p;
+        soft.tread_radial_damping = 100.0;
+        assert_eq!(least_rate::<16, 64>(&soft), None);
+    }
 
     /// At the lowest rate the constructor accepts for (12, 24), 2.5 kHz, the settling
     /// coefficients' heavy damping is refused (the step takes the tread's damping explicitly);

@@ -408,6 +408,17 @@ fn rig_errors_are_clear() {
     fails_with(&ringtire(&["cleat", "--sweep", "10:5:5"]), &["--sweep"]);
     fails_with(&ringtire(&["cleat", "--orbit", "80"]), &["--orbit"]);
     fails_with(&ringtire(&["modal", "--segments", "4"]), &["--segments"]);
+    // A rate the reduced model refuses: the message says why and names the least it takes
+    // (found by bisection; `least_rate`'s test checks it against the constructor).
+    fails_with(
+        &ringtire(&["cleat", "--model", "reduced", "--rate-hz", "2000"]),
+        &[
+            "unstable",
+            "in contact",
+            "raise the rate",
+            "N = 16, M = 64 is accepted from",
+        ],
+    );
 }
 
 /// A 60 mm block reaches the reduced model's footprint window edge at the rigs' default window

@@ -74,10 +74,23 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
     // check bypassed it rings by 410-560 N at 1.25-1.5 kHz); it is accepted from 2 kHz.
     // (4, 16) is refused at any rate: its residual coupling between elements would not settle.
     assert!(Coefficients::<f64, N, M>::new(&p, 3_000.0).is_ok());
-    assert!(matches!(
-        Coefficients::<f64, N, M>::new(&p, 2_750.0),
-        Err(CoefficientError::Unstable { .. })
-    ));
+    // Refused in contact, and the message says so.
+    let e = Coefficients::<f64, N, M>::new(&p, 2_750.0).err();
+    assert!(
+        matches!(
+            e,
+            Some(CoefficientError::Unstable {
+                contact_stiffness: Some(k),
+                ..
+            }) if k > 0.0
+        ),
+        "{e:?}"
+    );
+    let text = e.map(|e| e.to_string()).unwrap_or_default();
+    assert!(
+        text.contains("in contact") && text.contains("raise the rate"),
+        "{text}"
+    );
     assert!(matches!(
         Coefficients::<f64, 12, 24>::new(&p, 2_250.0),
         Err(CoefficientError::Unstable { .. })

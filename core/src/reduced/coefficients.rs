@@ -23,6 +23,11 @@ pub enum CoefficientError {
         spin: f64,
         /// Its spectral radius.
         spectral_radius: f64,
+        /// `None` without contact, and for the torsion mode (which is always checked on the
+        /// tread's shear); in contact, the stiffness per unit modal mass that the step takes
+        /// explicitly, (rad/s)²: the loaded elements on the stiffest combination of the modes
+        /// (a dent under the footprint), which the check puts on every mode.
+        contact_stiffness: Option<f64>,
     },
     /// The contact elements are farther apart than [`MAX_ELEMENT_SPACING`] (too few elements
     /// `M` for the footprint window).
@@ -69,10 +74,22 @@ impl core::fmt::Display for CoefficientError {
                 wave_number,
                 spin,
                 spectral_radius,
-            } => write!(
-                f,
-                "the discrete system is unstable: mode n = {wave_number} has spectral radius {spectral_radius:.6} at spin {spin:.1} rad/s; raise the rate or use fewer modes"
-            ),
+                contact_stiffness,
+            } => {
+                write!(f, "the discrete system is unstable: ")?;
+                match (wave_number, contact_stiffness) {
+                    (0, _) => write!(f, "the belt's torsion mode, on the tread's shear,")?,
+                    (n, None) => write!(f, "mode n = {n}, without contact,")?,
+                    (n, Some(k)) => write!(
+                        f,
+                        "mode n = {n}, in contact (the loaded elements on the stiffest combination of the modes, {k:.3e} (rad/s)^2, which the step takes explicitly),"
+                    )?,
+                }
+                write!(
+                    f,
+                    " has spectral radius {spectral_radius:.6} at spin {spin:.1} rad/s; raise the rate or use fewer modes"
+                )
+            }
             CoefficientError::ResidualCoupling(rho) => write!(
                 f,
                 "the residual flexibility between contact elements does not settle (spectral radius {rho:.3}, must be below 1): use more modes N"
@@ -761,6 +778,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
                 let soft = self.fr_floor.to_f64() * self.gt[k].to_f64();
                 let (kl, cl) = (contact, contact * cn / kn);
                 for (kc, cc, ks) in [(0.0, 0.0, 0.0), (kl, cl, 0.0), (kl, cl, soft)] {
+                    let loaded = (kc > 0.0).then_some(kc);
                     let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + ks;
                     let ev = mode_eigenvalues(
                         kk,
@@ -780,6 +798,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
                             wave_number: n as u32,
                             spin,
                             spectral_radius: rho,
+                            contact_stiffness: loaded,
                         });
                     }
                 }
@@ -802,6 +821,7 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
                     wave_number: 0,
                     spin,
                     spectral_radius: rho,
+                    contact_stiffness: None,
                 });
             }
         }

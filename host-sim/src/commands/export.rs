@@ -133,13 +133,25 @@ fn coefficient_error(e: &CoefficientError, tire: &TireFile, scalar: &str, rate: 
             "{}: the reduced model refuses the tire's parameters: {e}",
             tire.file
         )),
-        CoefficientError::Unstable { .. }
-        | CoefficientError::ElementSpacing(_)
-        | CoefficientError::ResidualCoupling(_)
-        | CoefficientError::TreadDamping { .. } => Error::Model(format!(
-            "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
-            tire.file
-        )),
+        CoefficientError::Unstable { .. } | CoefficientError::TreadDamping { .. } => {
+            let least = crate::reduced_host::params_from_tire(tire)
+                .ok()
+                .and_then(|p| crate::reduced_host::least_rate::<DEFAULT_N, DEFAULT_M>(&p))
+                .map_or_else(
+                    || "; no supported rate is accepted".to_owned(),
+                    |r| format!("; this tire is accepted from {r:.0} Hz (--rate-hz)"),
+                );
+            Error::Model(format!(
+                "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}{least}",
+                tire.file
+            ))
+        }
+        CoefficientError::ElementSpacing(_) | CoefficientError::ResidualCoupling(_) => {
+            Error::Model(format!(
+                "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
+                tire.file
+            ))
+        }
     }
 }
 
