@@ -12,7 +12,10 @@
 #      must find the output bits identical to the host's f32 run at every step;
 #   6. the replay again with a bad-CRC frame and a sequence gap inserted: both counted and
 #      ignored, the node runs on, the remaining steps still bit-identical;
-#   7. flash and RAM sizes, and the coefficient table's share.
+#   7. flash and RAM sizes, and the coefficient table's share;
+#   8. the same firmware with models that fit a 168 MHz Cortex-M4F (N = 12, M = 24 at 2.5 kHz
+#      and N = 8, M = 16 at 2 kHz): each one's replay, instruction counts, bit identity with the
+#      host and sizes.
 # Results land in target/firmware/ (summary.txt, counts.txt, defmt.log, sizes.txt). With
 # PROFILE=1 the first replay also records where the steps' instructions go (profile.txt: by
 # function and by source line, from qemu-plugin/profile.py).
@@ -144,11 +147,60 @@ printf 'flash (text + data) %d bytes, static RAM (data + bss) %d bytes; coeffici
   "$flash" "$ram" "$coeff" "$(awk -v c="$coeff" -v f="$flash" 'BEGIN { printf "%.1f", 100 * c / f }')" | tee -a "$out/sizes.txt"
 grep -o "stack: .*" "$out/defmt.log" | tee -a "$out/sizes.txt"
 
+# Models that fit a 168 MHz Cortex-M4F: the same firmware source, built with coefficients of
+# another size and rate (RINGTIRE_EXPORTED, see build.rs): SysTick runs at their rate and the
+# node steps that size. The replay is the same cleat scenario, 0.9 s at that rate. Each run's
+# summary line lands in "$out/small.txt".
+: >"$out/small.txt"
+small_model() {
+  local n=$1 m=$2 rate=$3 steps=$4
+  step "a smaller model for a Cortex-M4F: N = $n, M = $m at $rate Hz, replayed and checked"
+  local dir="$out/small-$n-$m-$rate"
+  mkdir -p "$dir/replay"
+  cargo run -q --release -p ringtire-host-sim -- export --modes "$n" --elements "$m" --rate-hz "$rate" --rust "$dir/exported.rs"
+  (cd "$fw" && RINGTIRE_EXPORTED="$dir/exported.rs" cargo build --release)
+  cp "$elf" "$dir/tire-node"
+  local selfp="$dir/tire-node"
+  cargo run -q --release -p ringtire-host-sim -- replay export --rate-hz "$rate" --steps "$steps" --out "$dir/replay/replay-inputs.bin"
+  local sb se ss ssl
+  read -r sb _ <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "ringtire_step_begin" { print $1 " " $2 }')"
+  read -r se _ <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "ringtire_step_end" { print $1 " " $2 }')"
+  read -r ss ssl <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "SysTick" { print $1 " " $2 }')"
+  [ -n "$sb" ] && [ -n "$se" ] && [ -n "$ss" ] || { echo "error: marker or SysTick symbol missing ($n, $m)" >&2; exit 1; }
+  (cd "$dir/replay" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+    -semihosting-config enable=on,target=native -kernel "$selfp" \
+    -plugin "$out/libstep_count.so,begin=0x$sb,end=0x$se,exclude=0x$ss+0x$ssl,out=$dir/counts.txt" \
+    >"$dir/defmt.raw" 2>"$dir/qemu.log") || {
+    echo "error: the firmware with N = $n, M = $m did not exit with success; its log:" >&2
+    defmt-print -e "$selfp" <"$dir/defmt.raw" >&2 || true
+    cat "$dir/qemu.log" >&2
+    exit 1
+  }
+  defmt-print -e "$selfp" <"$dir/defmt.raw" >"$dir/defmt.log"
+  grep -E "tire node|replay done|stack" "$dir/defmt.log"
+  grep -q "replay done: $steps of $steps frames stepped" "$dir/defmt.log" || { echo "error: N = $n, M = $m did not step every frame" >&2; exit 1; }
+  cargo run -q --release -p ringtire-host-sim -- replay check --modes "$n" --elements "$m" --rate-hz "$rate" \
+    --inputs "$dir/replay/replay-inputs.bin" --trace "$dir/replay/replay-trace.bin" \
+    --outputs "$dir/replay/replay-outputs.bin" 2>&1 | tee "$dir/check.txt"
+  local st sd sbss
+  read -r st sd sbss <<<"$("$llvm/llvm-size" -B "$selfp" | awk 'NR == 2 { print $1, $2, $3 }')"
+  {
+    echo "N = $n, M = $m at $rate Hz: $(grep "^step_count:" "$dir/qemu.log")"
+    head -2 "$dir/check.txt" | tail -1
+    echo "flash (text + data) $((st + sd)) bytes, static RAM (data + bss) $((sd + sbss)) bytes; $(grep -o "stack: .*" "$dir/defmt.log")"
+  } | tee -a "$out/small.txt"
+}
+small_model 12 24 2500 2250
+small_model 8 16 2000 1800
+# Rebuilt with the default coefficients, so that the target folder holds the default firmware.
+(cd "$fw" && cargo build --release)
+
 {
   echo "firmware summary ($(date -u +%Y-%m-%dT%H:%MZ), $(qemu-system-arm --version | head -1))"
   echo "$plugin_summary"
   head -3 "$out/check.txt"
   tail -2 "$out/sizes.txt"
+  cat "$out/small.txt"
 } >"$out/summary.txt"
 step "summary (target/firmware/summary.txt)"
 cat "$out/summary.txt"

@@ -1,7 +1,8 @@
 //! The tire node on the MPS2 AN386 (Cortex-M4F) under QEMU, replaying a recorded rig session.
 //!
 //! Start-up: log the model and the coefficients' CRC, open the replay's files (semihosting,
-//! relative to QEMU's working directory), read the road, start SysTick at 10 kHz. Then one
+//! relative to QEMU's working directory), read the road, start SysTick at the coefficients'
+//! rate (10 kHz as CI exports them; another with `RINGTIRE_EXPORTED`). Then one
 //! period per tick: the node reads an input frame from `replay-inputs.bin` (through
 //! [`app::board::ReplaySpi`], an `embedded_hal::spi::SpiDevice`), steps the model and writes
 //! the output frame to `replay-outputs.bin`; this binary adds the raw f32 bits of each output
@@ -21,10 +22,22 @@ mod app {
     pub mod stack;
 }
 
-/// The coefficients `ringtire export --rust src/exported.rs` writes (generated, not in git).
+/// The coefficients `ringtire export --rust src/exported.rs` writes (generated, not in git), or
+/// the file that `RINGTIRE_EXPORTED` names at build time (see `build.rs`).
 mod exported {
-    include!(concat!(env!("CARGO_MANIFEST_DIR"), "/src/exported.rs"));
+    include!(concat!(env!("OUT_DIR"), "/exported.rs"));
 }
+
+/// The exported model's size `(N, M)`, read from its type.
+const fn size<const N: usize, const M: usize>(
+    _: &ringtire::reduced::Coefficients<f32, N, M>,
+) -> (usize, usize) {
+    (N, M)
+}
+/// Ring modes of the exported model.
+const N: usize = size(&COEFFICIENTS).0;
+/// Contact elements of the exported model.
+const M: usize = size(&COEFFICIENTS).1;
 
 use app::board::{self, Led0, RATE_HZ, ReplayError, ReplaySpi, SysTickClock, TICKS};
 use app::semihosting::{self as sh, File};
@@ -33,7 +46,7 @@ use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::debug::{self, EXIT_FAILURE, EXIT_SUCCESS};
 use cortex_m_semihosting::nr::open;
 use exported::COEFFICIENTS;
-use ringtire::reduced::{DEFAULT_M, DEFAULT_N, SampledRoad};
+use ringtire::reduced::SampledRoad;
 use ringtire_firmware_example::schedule::Start;
 use ringtire_firmware_example::{Node, NodeError, Period, Reject, Schedule};
 use ringtire_frame::crc32;
@@ -66,8 +79,8 @@ const OVERRUNS_LOGGED: u32 = 5;
 fn run() -> bool {
     defmt::info!(
         "ringtire tire node: mps2-an386 QEMU replay; reduced model f32, N = {=usize} ring modes, M = {=usize} contact elements, {=u32} Hz",
-        DEFAULT_N,
-        DEFAULT_M,
+        N,
+        M,
         RATE_HZ
     );
     let crc = COEFFICIENTS.payload_crc();
@@ -133,8 +146,8 @@ fn run() -> bool {
         return false;
     };
     let trace_header = TraceHeader {
-        n: DEFAULT_N as u16,
-        m: DEFAULT_M as u16,
+        n: N as u16,
+        m: M as u16,
         coefficients_crc: crc,
     };
     if !trace.write_all(&trace_header.encode()) {
@@ -183,8 +196,7 @@ fn run() -> bool {
     complete
 }
 
-type ReplayNode<'a> =
-    Node<'a, ReplaySpi, Led0, SysTickClock, SampledRoad<'a, f32>, DEFAULT_N, DEFAULT_M>;
+type ReplayNode<'a> = Node<'a, ReplaySpi, Led0, SysTickClock, SampledRoad<'a, f32>, N, M>;
 
 /// The period loop, until the recorded frames run out (true) or an I/O error (false).
 fn periods(node: &mut ReplayNode<'_>, trace: File) -> bool {

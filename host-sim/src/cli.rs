@@ -150,6 +150,9 @@ pub struct CompareArgs {
     /// rigs run on the flat road either way).
     #[arg(long, value_name = "R")]
     pub drum_radius: Option<String>,
+    /// Step rate of the reduced model [Hz], for every size (each must accept it).
+    #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
+    pub rate_hz: f64,
     /// Print one JSON document on stdout.
     #[arg(long)]
     pub json: bool,

@@ -534,6 +534,53 @@ fn export_writes_a_blob_the_core_accepts_and_rust_source() {
         ]),
         &["--rate-hz"],
     );
+    // Another size and rate: the blob is that size's, equal to coefficients built here, and
+    // other sizes refuse it.
+    let o = ringtire(&[
+        "export",
+        "--modes",
+        "12",
+        "--elements",
+        "24",
+        "--rate-hz",
+        "2500",
+        "--rust",
+        rs.to_str().expect("p"),
+        "--blob",
+        bin.to_str().expect("p"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let blob = std::fs::read(&bin).expect("blob");
+    let tire = ringtire_host_sim::tire_file::TireFile::load_or_default(None).expect("tire");
+    let p = ringtire_host_sim::reduced_host::params_from_tire(&tire).expect("params");
+    let here = ringtire::reduced::Coefficients::<f32, 12, 24>::new(&p, 2500.0).expect("new");
+    let read = ringtire::reduced::Coefficients::<f32, 12, 24>::from_blob(&blob).expect("blob");
+    assert!(read == here);
+    assert!(ringtire::reduced::Coefficients::<f32, 16, 64>::from_blob(&blob).is_err());
+    let src = std::fs::read_to_string(&rs).expect("rust");
+    assert!(src.contains("Coefficients<f32, 12, 24>"), "{}", &src[..400]);
+    fails_with(
+        &ringtire(&["export", "--modes", "9", "--elements", "16"]),
+        &["--modes/--elements", "(9, 16) is not a supported size"],
+    );
+    // A rate this size refuses names the least it takes.
+    fails_with(
+        &ringtire(&[
+            "export",
+            "--modes",
+            "12",
+            "--elements",
+            "24",
+            "--rate-hz",
+            "2000",
+        ]),
+        &[
+            "unstable",
+            "N = 12, M = 24",
+            "this tire is accepted from",
+            "(--rate-hz)",
+        ],
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -1,6 +1,6 @@
-//! The MPS2 AN386 board as QEMU models it: SysTick as the 10 kHz period timer and the cycle
-//! clock, the FPGA I/O LED 0 as the overrun pin, and a file-backed SPI device that plays the
-//! rig in the replay.
+//! The MPS2 AN386 board as QEMU models it: SysTick as the period timer (at the coefficients'
+//! rate) and the cycle clock, the FPGA I/O LED 0 as the overrun pin, and a file-backed SPI
+//! device that plays the rig in the replay.
 
 use super::semihosting::File;
 use core::convert::Infallible;
@@ -13,8 +13,15 @@ use ringtire_firmware_example::Clock;
 
 /// The core clock of the MPS2 boards (QEMU models 25 MHz), Hz.
 pub const CORE_HZ: u32 = 25_000_000;
-/// The period rate, Hz.
-pub const RATE_HZ: u32 = 10_000;
+/// The period rate, Hz: the exported coefficients' step rate.
+pub const RATE_HZ: u32 = crate::exported::COEFFICIENTS.rate_hz as u32;
+// A whole number of SysTick counts per period, at the coefficients' own rate (exactly: the
+// rate must be a whole number of Hz).
+#[allow(clippy::float_cmp)]
+const _: () = assert!(
+    RATE_HZ as f64 == crate::exported::COEFFICIENTS.rate_hz && CORE_HZ.is_multiple_of(RATE_HZ),
+    "the exported rate must be a whole number of Hz that divides the 25 MHz core clock"
+);
 /// SysTick counts per period.
 pub const RELOAD: u32 = CORE_HZ / RATE_HZ - 1;
 

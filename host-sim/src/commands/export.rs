@@ -23,6 +23,12 @@ pub struct ExportArgs {
     /// Step rate the coefficients are built and checked for, Hz (1000 to 50000).
     #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
     pub rate_hz: f64,
+    /// Ring modes N (a supported size with --elements; see `ringtire compare`).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_N)]
+    pub modes: usize,
+    /// Contact elements M.
+    #[arg(long, value_name = "M", default_value_t = DEFAULT_M)]
+    pub elements: usize,
     /// Write Rust source defining `pub static COEFFICIENTS: ringtire::reduced::Coefficients<..>`
     /// (no_std; `include!` it in the firmware).
     #[arg(long, value_name = "OUT.rs")]
@@ -64,11 +70,25 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         ));
     }
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
-    if args.f64 {
-        export::<f64>(args, &tire)
-    } else {
-        export::<f32>(args, &tire)
+    // One instance per supported size (`reduced_host::SIZES`) and scalar.
+    macro_rules! sized {
+        ($($n:literal, $m:literal);*) => {
+            match (args.modes, args.elements, args.f64) {
+                $(
+                    ($n, $m, false) => export::<f32, $n, $m>(args, &tire),
+                    ($n, $m, true) => export::<f64, $n, $m>(args, &tire),
+                )*
+                (n, m, _) => Err(Error::option(
+                    "--modes/--elements",
+                    format!(
+                        "({n}, {m}) is not a supported size; use one of {:?}",
+                        crate::reduced_host::SIZES
+                    ),
+                )),
+            }
+        };
     }
+    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
 }
 
 /// What was exported, for the summary.
@@ -80,12 +100,15 @@ struct Exported {
     rust_len: Option<usize>,
 }
 
-fn export<T: Float + BlobScalar>(args: &ExportArgs, tire: &TireFile) -> Result<()> {
+fn export<T: Float + BlobScalar, const N: usize, const M: usize>(
+    args: &ExportArgs,
+    tire: &TireFile,
+) -> Result<()> {
     let p = crate::reduced_host::params_from_tire(tire)?;
     let rate = args.rate_hz;
-    let coeffs = Coefficients::<T, DEFAULT_N, DEFAULT_M>::new(&p, rate)
-        .map_err(|e| coefficient_error(&e, tire, T::TYPE_NAME, rate))?;
-    let blob_len = Coefficients::<T, DEFAULT_N, DEFAULT_M>::blob_len();
+    let coeffs = Coefficients::<T, N, M>::new(&p, rate)
+        .map_err(|e| coefficient_error::<N, M>(&e, tire, T::TYPE_NAME, rate))?;
+    let blob_len = Coefficients::<T, N, M>::blob_len();
     let mut blob = vec![0u8; blob_len];
     let written = coeffs.write_blob(&mut blob).map_err(|e| {
         Error::Model(format!(
@@ -93,7 +116,7 @@ fn export<T: Float + BlobScalar>(args: &ExportArgs, tire: &TireFile) -> Result<(
         ))
     })?;
     // Read it back: what is written is what the target will accept.
-    let back = Coefficients::<T, DEFAULT_N, DEFAULT_M>::from_blob(&blob).map_err(|e| {
+    let back = Coefficients::<T, N, M>::from_blob(&blob).map_err(|e| {
         Error::Model(format!(
             "reduced-model coefficients: the blob does not read back: {e}"
         ))
@@ -122,11 +145,16 @@ fn export<T: Float + BlobScalar>(args: &ExportArgs, tire: &TireFile) -> Result<(
         crc,
         rust_len: rust.as_ref().map(String::len),
     };
-    report(args, tire, &e);
+    report::<N, M>(args, tire, &e);
     Ok(())
 }
 
-fn coefficient_error(e: &CoefficientError, tire: &TireFile, scalar: &str, rate: f64) -> Error {
+fn coefficient_error<const N: usize, const M: usize>(
+    e: &CoefficientError,
+    tire: &TireFile,
+    scalar: &str,
+    rate: f64,
+) -> Error {
     match e {
         CoefficientError::Rate(_) => Error::option("--rate-hz", e),
         CoefficientError::Param(_) => Error::Model(format!(
@@ -136,27 +164,27 @@ fn coefficient_error(e: &CoefficientError, tire: &TireFile, scalar: &str, rate: 
         CoefficientError::Unstable { .. } | CoefficientError::TreadDamping { .. } => {
             let least = crate::reduced_host::params_from_tire(tire)
                 .ok()
-                .and_then(|p| crate::reduced_host::least_rate::<DEFAULT_N, DEFAULT_M>(&p))
+                .and_then(|p| crate::reduced_host::least_rate::<N, M>(&p))
                 .map_or_else(
                     || "; no supported rate is accepted".to_owned(),
                     |r| format!("; this tire is accepted from {r:.0} Hz (--rate-hz)"),
                 );
             Error::Model(format!(
-                "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}{least}",
+                "{}: the reduced model's {scalar} coefficients (N = {N}, M = {M}) at {rate} Hz are unusable: {e}{least}",
                 tire.file
             ))
         }
         CoefficientError::ElementSpacing(_) | CoefficientError::ResidualCoupling(_) => {
             Error::Model(format!(
-                "{}: the reduced model's {scalar} coefficients (N = {DEFAULT_N}, M = {DEFAULT_M}) at {rate} Hz are unusable: {e}",
+                "{}: the reduced model's {scalar} coefficients (N = {N}, M = {M}) at {rate} Hz are unusable: {e}",
                 tire.file
             ))
         }
     }
 }
 
-fn rust_source<T: Float + BlobScalar>(
-    coeffs: &Coefficients<T, DEFAULT_N, DEFAULT_M>,
+fn rust_source<T: Float + BlobScalar, const N: usize, const M: usize>(
+    coeffs: &Coefficients<T, N, M>,
     tire: &TireFile,
 ) -> Result<String> {
     let mut text = format!(
@@ -170,11 +198,11 @@ fn rust_source<T: Float + BlobScalar>(
     Ok(text)
 }
 
-fn report(args: &ExportArgs, tire: &TireFile, e: &Exported) {
+fn report<const N: usize, const M: usize>(args: &ExportArgs, tire: &TireFile, e: &Exported) {
     let out = Out { json: args.json };
     let payload = e.blob_len - ringtire::reduced::blob::HEADER_LEN;
     let mut text = format!(
-        "{} ({}): reduced-model coefficients, {}, N = {DEFAULT_N} ring modes, M = {DEFAULT_M} contact elements, {} Hz (dt = {:.3} us)\n\
+        "{} ({}): reduced-model coefficients, {}, N = {N} ring modes, M = {M} contact elements, {} Hz (dt = {:.3} us)\n\
          blob: {} bytes ({} header + {payload} payload), payload CRC-32 {:#010x}",
         tire.name,
         tire.file,
@@ -202,8 +230,8 @@ fn report(args: &ExportArgs, tire: &TireFile, e: &Exported) {
         "tire": tire.name,
         "file": tire.file,
         "scalar": e.scalar,
-        "n": DEFAULT_N,
-        "m": DEFAULT_M,
+        "n": N,
+        "m": M,
         "rate_hz": args.rate_hz,
         "dt_s": e.dt,
         "blob": {

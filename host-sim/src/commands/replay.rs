@@ -45,9 +45,12 @@ pub struct ReplayExportArgs {
     /// Rolling speed [km/h].
     #[arg(long, value_name = "KMH", default_value_t = 30.0)]
     pub speed_kmh: f64,
-    /// Number of steps (input frames), at 10 kHz.
+    /// Number of steps (input frames).
     #[arg(long, value_name = "N", default_value_t = 9_000)]
     pub steps: u32,
+    /// Step rate the firmware runs at [Hz]: the frames' spindle positions are 1/rate apart.
+    #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
+    pub rate_hz: f64,
     /// Insert two transmission faults, which the node must count and ignore: frame
     /// [`FAULT_CRC_AT`] arrives with one bit flipped (bad CRC), and the sequence numbers skip one
     /// from frame [`FAULT_GAP_AT`] on (a sequence gap).
@@ -81,6 +84,12 @@ pub struct ReplayCheckArgs {
     /// Step rate the coefficients were exported for [Hz].
     #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
     pub rate_hz: f64,
+    /// Ring modes N the coefficients were exported for.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_N)]
+    pub modes: usize,
+    /// Contact elements M the coefficients were exported for.
+    #[arg(long, value_name = "M", default_value_t = DEFAULT_M)]
+    pub elements: usize,
     /// Print one JSON document on stdout.
     #[arg(long)]
     pub json: bool,
@@ -110,12 +119,12 @@ fn cleat_road() -> (f32, f32, Vec<f32>) {
     (3.0 - 0.01, 0.000_25, heights)
 }
 
-/// The bytes of the inputs file of the cleat scenario, with the transmission faults of
-/// `--faults` if `faults`.
+/// The bytes of the inputs file of the cleat scenario, `steps` frames `1/rate_hz` s apart, with
+/// the transmission faults of `--faults` if `faults`.
 ///
 /// # Errors
-/// A speed outside 1..=200 km/h, or no steps.
-pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
+/// A speed outside 1..=200 km/h, no steps, or a rate outside the supported range.
+pub fn scenario(speed_kmh: f64, steps: u32, rate_hz: f64, faults: bool) -> Result<Vec<u8>> {
     if !(speed_kmh.is_finite() && (1.0..=200.0).contains(&speed_kmh)) {
         return Err(Error::option(
             "--speed-kmh",
@@ -125,6 +134,15 @@ pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
     if steps == 0 {
         return Err(Error::option("--steps", "give at least one step"));
     }
+    let (lowest, highest) = ringtire::reduced::coefficients::RATE_RANGE_HZ;
+    if !(rate_hz.is_finite() && (lowest..=highest).contains(&rate_hz)) {
+        return Err(Error::option(
+            "--rate-hz",
+            format!("{rate_hz} Hz is outside the supported {lowest}..={highest} Hz"),
+        ));
+    }
+    // The step, s (at 10 kHz the same f32 as the literal 1e-4 of `f32_bits`).
+    let dt = (1.0 / rate_hz) as f32;
     let (x0, dx, heights) = cleat_road();
     let road_bytes: Vec<u8> = heights.iter().flat_map(|h| h.to_le_bytes()).collect();
     let header = InputsHeader {
@@ -139,7 +157,7 @@ pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
     let v = (speed_kmh / 3.6) as f32;
     let z = 0.392f32 - 0.0145;
     for i in 0..steps {
-        let x = v * (i as f32) * 1e-4;
+        let x = v * (i as f32) * dt;
         let spin = if i == 0 {
             Spin::Speed(v / 0.371)
         } else {
@@ -158,12 +176,13 @@ pub fn scenario(speed_kmh: f64, steps: u32, faults: bool) -> Result<Vec<u8>> {
 }
 
 fn export(a: &ReplayExportArgs) -> Result<()> {
-    let bytes = scenario(a.speed_kmh, a.steps, a.faults)?;
+    let bytes = scenario(a.speed_kmh, a.steps, a.rate_hz, a.faults)?;
     crate::output_file::write(&a.out, &bytes)?;
     Out { json: false }.human(&format!(
-        "replay inputs: cleat scenario at {} km/h, {} steps{} ({} bytes) -> {}",
+        "replay inputs: cleat scenario at {} km/h, {} steps at {} Hz{} ({} bytes) -> {}",
         a.speed_kmh,
         a.steps,
+        a.rate_hz,
         if a.faults {
             format!(", with a bad CRC at frame {FAULT_CRC_AT} and a sequence gap at frame {FAULT_GAP_AT}")
         } else {
@@ -262,8 +281,8 @@ impl CheckReport {
 ///
 /// # Errors
 /// Malformed files, coefficients other than the host's, or different numbers of steps.
-pub fn check(
-    coeffs: &Coefficients<f32, DEFAULT_N, DEFAULT_M>,
+pub fn check<const N: usize, const M: usize>(
+    coeffs: &Coefficients<f32, N, M>,
     inputs: &Inputs,
     trace: &[u8],
     outputs: &[u8],
@@ -274,11 +293,9 @@ pub fn check(
         .ok_or_else(|| Error::Model("trace: too short for the header".into()))?;
     let th = TraceHeader::decode(&head).map_err(|e| Error::Model(format!("trace: {e}")))?;
     let host_crc = coeffs.payload_crc();
-    if (usize::from(th.n), usize::from(th.m)) != (DEFAULT_N, DEFAULT_M)
-        || th.coefficients_crc != host_crc
-    {
+    if (usize::from(th.n), usize::from(th.m)) != (N, M) || th.coefficients_crc != host_crc {
         return Err(Error::Model(format!(
-            "trace: the firmware stepped N = {}, M = {} coefficients with CRC-32 {:#010x}; the host's are N = {DEFAULT_N}, M = {DEFAULT_M}, CRC-32 {host_crc:#010x}: export them again",
+            "trace: the firmware stepped N = {}, M = {} coefficients with CRC-32 {:#010x}; the host's are N = {N}, M = {M}, CRC-32 {host_crc:#010x}: export them again, or give the size and rate they were exported for (--modes, --elements, --rate-hz)",
             th.n, th.m, th.coefficients_crc
         )));
     }
@@ -318,7 +335,7 @@ pub fn check(
     }
     let road = SampledRoad::new(inputs.header.road_x0, inputs.header.road_dx, &inputs.road)
         .ok_or_else(|| Error::Model("inputs: the road is not valid".into()))?;
-    let mut s = State::<f32, DEFAULT_N, DEFAULT_M>::rest();
+    let mut s = State::<f32, N, M>::rest();
     r.steps = n;
     for (i, ((f, rec), out)) in accepted
         .iter()
@@ -369,20 +386,40 @@ fn read(path: &Path) -> Result<Vec<u8>> {
 }
 
 fn check_command(a: &ReplayCheckArgs) -> Result<()> {
+    // One instance per supported size (`reduced_host::SIZES`).
+    macro_rules! sized {
+        ($($n:literal, $m:literal);*) => {
+            match (a.modes, a.elements) {
+                $(($n, $m) => check_sized::<$n, $m>(a),)*
+                (n, m) => Err(Error::option(
+                    "--modes/--elements",
+                    format!(
+                        "({n}, {m}) is not a supported size; use one of {:?}",
+                        crate::reduced_host::SIZES
+                    ),
+                )),
+            }
+        };
+    }
+    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
+}
+
+fn check_sized<const N: usize, const M: usize>(a: &ReplayCheckArgs) -> Result<()> {
     let tire = TireFile::load_or_default(a.tire.as_deref())?;
     let p = crate::reduced_host::params_from_tire(&tire)?;
-    let coeffs = Coefficients::<f32, DEFAULT_N, DEFAULT_M>::new(&p, a.rate_hz)
+    let coeffs = Coefficients::<f32, N, M>::new(&p, a.rate_hz)
         .map_err(|e| Error::Model(format!("{}: reduced-model coefficients: {e}", tire.file)))?;
     let inputs = parse_inputs(&a.inputs.display().to_string(), &read(&a.inputs)?)?;
     let r = check(&coeffs, &inputs, &read(&a.trace)?, &read(&a.outputs)?)?;
     let out = Out { json: a.json };
     let mut text = format!(
-        "replay check: {} steps, firmware against host f32 (N = {DEFAULT_N}, M = {DEFAULT_M}, coefficients CRC-32 {:#010x})\n\
+        "replay check: {} steps, firmware against host f32 (N = {N}, M = {M}, {} Hz, coefficients CRC-32 {:#010x})\n\
          output bits (fx fz my contact_length rolling_radius spin, flags): {} mismatches\n\
          output frame bytes: {} mismatches; sequence numbers: {} mismatches\n\
          steps with NaN outputs (compared canonically): {}; host peak Fz {:.1} N\n\
          input frames ignored, as the node must: {} that do not decode, {} out of sequence",
         r.steps,
+        a.rate_hz,
         coeffs.payload_crc(),
         r.bit_mismatches,
         r.frame_mismatches,
@@ -405,6 +442,9 @@ fn check_command(a: &ReplayCheckArgs) -> Result<()> {
         "rejected_frames": r.rejected_frames,
         "rejected_gaps": r.rejected_gaps,
         "peak_fz_n": r.peak_fz,
+        "n": N,
+        "m": M,
+        "rate_hz": a.rate_hz,
         "coefficients_crc32": format!("{:#010x}", coeffs.payload_crc()),
         "identical": r.ok(),
     }));
@@ -434,16 +474,17 @@ mod tests {
 
     /// A stand-in for the firmware written independently of [`check`]: it steps the model
     /// with its own road and inputs (the scenario in f32, not decoded from the file).
-    fn firmware_like(
-        c: &Coefficients<f32, DEFAULT_N, DEFAULT_M>,
+    fn firmware_like<const N: usize, const M: usize>(
+        c: &Coefficients<f32, N, M>,
         steps: u32,
+        dt: f32,
     ) -> (Vec<u8>, Vec<u8>) {
         let (x0, dx, h) = cleat_road();
         let road = SampledRoad::new(x0, dx, &h).unwrap();
         let mut s = State::rest();
         let mut trace = TraceHeader {
-            n: DEFAULT_N as u16,
-            m: DEFAULT_M as u16,
+            n: N as u16,
+            m: M as u16,
             coefficients_crc: c.payload_crc(),
         }
         .encode()
@@ -451,7 +492,7 @@ mod tests {
         let mut outs = Vec::new();
         let v = (30.0f64 / 3.6) as f32;
         for i in 0..steps {
-            let x = v * (i as f32) * 1e-4;
+            let x = v * (i as f32) * dt;
             let spin = if i == 0 {
                 Spin::Speed(v / 0.371)
             } else {
@@ -471,9 +512,9 @@ mod tests {
     fn identical_runs_agree_and_one_flipped_bit_is_found() {
         let c = coeffs();
         let steps = 400;
-        let inputs = parse_inputs("inputs", &scenario(30.0, steps, false).unwrap()).unwrap();
+        let inputs = parse_inputs("inputs", &scenario(30.0, steps, 1e4, false).unwrap()).unwrap();
         assert_eq!(inputs.frames.len(), steps as usize);
-        let (trace, outs) = firmware_like(&c, steps);
+        let (trace, outs) = firmware_like(&c, steps, 1e-4);
         let r = check(&c, &inputs, &trace, &outs).unwrap();
         assert!(r.ok(), "{r:?}");
         assert!(r.peak_fz > 1000.0, "the tire carries load: {r:?}");
@@ -496,9 +537,25 @@ mod tests {
         assert!(check(&c, &inputs, &t, &outs).is_err());
     }
 
+    /// Another size and rate: the scenario's frames are 1/rate apart, and the check takes the
+    /// coefficients of that size.
+    #[test]
+    fn a_smaller_model_at_its_own_rate_agrees() {
+        let tire = TireFile::load_or_default(None).unwrap();
+        let p = crate::reduced_host::params_from_tire(&tire).unwrap();
+        let c = Coefficients::<f32, 12, 24>::new(&p, 2500.0).unwrap();
+        let inputs = parse_inputs("inputs", &scenario(30.0, 300, 2500.0, false).unwrap()).unwrap();
+        let (trace, outs) = firmware_like(&c, 300, 4e-4);
+        let r = check(&c, &inputs, &trace, &outs).unwrap();
+        assert!(r.ok() && r.peak_fz > 1000.0, "{r:?}");
+        // The default size's coefficients are refused for this trace.
+        assert!(check(&coeffs(), &inputs, &trace, &outs).is_err());
+        assert!(scenario(30.0, 10, 500.0, false).is_err());
+    }
+
     #[test]
     fn the_faults_are_where_they_are_said_to_be() {
-        let inputs = parse_inputs("inputs", &scenario(30.0, 2100, true).unwrap()).unwrap();
+        let inputs = parse_inputs("inputs", &scenario(30.0, 2100, 1e4, true).unwrap()).unwrap();
         let decoded: Vec<_> = inputs.frames.iter().map(InputFrame::decode).collect();
         let bad: Vec<usize> = (0..decoded.len())
             .filter(|&i| decoded[i].is_err())
@@ -521,13 +578,13 @@ mod tests {
 
     #[test]
     fn damaged_inputs_files_are_refused() {
-        let b = scenario(30.0, 10, false).unwrap();
+        let b = scenario(30.0, 10, 1e4, false).unwrap();
         assert!(parse_inputs("f", &b[..b.len() - 1]).is_err());
         let mut bad = b.clone();
         bad[InputsHeader::LEN + 5] ^= 1;
         assert!(parse_inputs("f", &bad).is_err());
         assert!(parse_inputs("f", &b[..10]).is_err());
-        assert!(scenario(0.0, 10, false).is_err());
-        assert!(scenario(30.0, 0, false).is_err());
+        assert!(scenario(0.0, 10, 1e4, false).is_err());
+        assert!(scenario(30.0, 0, 1e4, false).is_err());
     }
 }

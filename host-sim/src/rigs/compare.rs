@@ -384,7 +384,7 @@ impl SizeAgreement {
     }
 }
 
-/// Runs the reduced model of size `(n, m)` at 10 kHz on the rigs of `full` and compares.
+/// Runs the reduced model of size `(n, m)` at `rate_hz` on the rigs of `full` and compares.
 ///
 /// # Errors
 /// Setup errors of the reduced model, an impossible preload.
@@ -393,9 +393,10 @@ pub fn size_agreement(
     full: &FullReference<'_>,
     n: usize,
     m: usize,
+    rate_hz: f64,
 ) -> Result<SizeAgreement> {
     let tp = reduced_host::params_from_tire(tire)?;
-    let model = reduced_host::build(&tp, 10_000.0, n, m)?;
+    let model = reduced_host::build(&tp, rate_hz, n, m)?;
     let mut su = ReducedSetup::new(tire.clone(), model)?;
     let fs = full.at_preload;
     let rs = red::at_preload(&mut su, 4450.0)?;
@@ -481,11 +482,12 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let runs = full_runs(&tire, args.segments, &args.speeds, surface, || pb.inc(1))?;
     pb.finish_and_clear();
     out.human(&format!(
-        "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at 10 kHz; cleat runs on a {}",
+        "compare: {} ({}); full model N_s = {}, dt = {:.0} us, against the reduced model at {} Hz; cleat runs on a {}",
         tire.name,
         tire.file,
         runs.segments,
         runs.dt * 1e6,
+        args.rate_hz,
         cleat::surface_text(surface)
     ));
     let reference = runs.reference();
@@ -506,7 +508,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let mut per_speed = Vec::new();
     let single = sizes.len() == 1;
     for (n, m) in sizes {
-        let a = size_agreement(&tire, &reference, n, m)?;
+        let a = size_agreement(&tire, &reference, n, m, args.rate_hz)?;
         let (stiff, len) = (a.stiffness_rel, a.contact_length_rel);
         let rs = a.at_preload;
         let env_max = a.envelop_max();
@@ -553,7 +555,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     } else {
         out.human("per speed, with the four force excursions: --sizes N:M (one size), or --json");
     }
-    out.json(&json!({"tire": tire.name, "speeds_kmh": args.speeds, "full_segments": runs.segments, "drum_radius_m": surface.drum_radius(), "sizes": js}));
+    out.json(&json!({"tire": tire.name, "rate_hz": args.rate_hz, "speeds_kmh": args.speeds, "full_segments": runs.segments, "drum_radius_m": surface.drum_radius(), "sizes": js}));
     Ok(())
 }
 

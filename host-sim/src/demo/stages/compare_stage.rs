@@ -42,7 +42,7 @@ pub fn compare(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
     let mut all = Vec::new();
     for &(n, m) in &cfg.sizes {
         pb.set_message(format!("compare {n}:{m}"));
-        all.push(compare::size_agreement(&tire, &reference, n, m)?);
+        all.push(compare::size_agreement(&tire, &reference, n, m, 10_000.0)?);
         pb.inc(1);
     }
     // The runs the checks judge, at 30 km/h, drawn beside them (the cleat stage's figures show
