@@ -37,6 +37,8 @@ pub enum ReplayAction {
 }
 
 /// `ringtire replay export`.
+// The doc comments are clap's `--help` text, with each unit in brackets (`[Hz]`), not links.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, clap::Args)]
 pub struct ReplayExportArgs {
     /// The inputs file to write.
