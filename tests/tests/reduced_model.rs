@@ -134,11 +134,12 @@ fn the_constructor_rejects_bad_rates_and_unstable_steps() {
 }
 
 /// Fz over the last 0.2 s of a run of size (NN, MM) rolling free on a flat road, as
-/// [`roll_with`]: its peak to peak and mean (N), whether every step of those 0.2 s was in
-/// contact, and whether any step of the run reset the state.
+/// [`roll_with`]: its peak to peak and mean (N), Fx's peak to peak (N), whether every step of
+/// those 0.2 s was in contact, and whether any step of the run reset the state.
 struct FzTail {
     peak_to_peak: f64,
     mean: f64,
+    fx_peak_to_peak: f64,
     in_contact: bool,
     reset: bool,
 }
@@ -152,6 +153,7 @@ fn fz_tail<const NN: usize, const MM: usize>(
     seconds: f64,
 ) -> FzTail {
     let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
+    let (mut fx_lo, mut fx_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut in_contact, mut reset) = (true, false);
     let steps = (seconds * rate_hz) as u32;
     roll_with::<NN, MM>(p, r0, rate_hz, kmh, &FlatRoad, steps, |i, _, o| {
@@ -159,11 +161,13 @@ fn fz_tail<const NN: usize, const MM: usize>(
         if f64::from(i) >= (seconds - 0.2) * rate_hz {
             in_contact &= o.flags.has(Flags::CONTACT);
             (lo, hi, sum, count) = (lo.min(o.fz), hi.max(o.fz), sum + o.fz, count + 1.0);
+            (fx_lo, fx_hi) = (fx_lo.min(o.fx), fx_hi.max(o.fx));
         }
     });
     FzTail {
         peak_to_peak: hi - lo,
         mean: sum / count,
+        fx_peak_to_peak: fx_hi - fx_lo,
         in_contact,
         reset,
     }
@@ -253,7 +257,7 @@ fn ripple_at_lowest_rate<const NN: usize, const MM: usize>(
     p: &TireParams,
     r0: f64,
     speeds: &[f64],
-) -> (f64, Vec<(f64, f64)>) {
+) -> (f64, Vec<(f64, f64, f64)>) {
     let mut rate = 1_000.0;
     while Coefficients::<f64, NN, MM>::new(p, rate).is_err() {
         rate += 250.0;
@@ -264,7 +268,7 @@ fn ripple_at_lowest_rate<const NN: usize, const MM: usize>(
         .map(|&kmh| {
             let tail = fz_tail::<NN, MM>(p, r0, rate, kmh, 1.5);
             assert!(!tail.reset, "({NN}, {MM}) at {rate} Hz, {kmh} km/h");
-            (tail.peak_to_peak, tail.mean)
+            (tail.peak_to_peak, tail.mean, tail.fx_peak_to_peak)
         })
         .collect();
     (rate, ripple)
@@ -275,9 +279,12 @@ fn ripple_at_lowest_rate<const NN: usize, const MM: usize>(
 /// any combination of the modes (a dent under the footprint, which all of them carry), not on
 /// each mode alone. Every size the command line offers, at the lowest rate it accepts, rolls
 /// from 30 to 150 km/h with Fz steady to within 5 % of the load peak to peak (most of that the
-/// relabelling of coarse elements: (8, 16) ripples by 26 N at 5 km/h at 10 kHz too). When
-/// each mode was checked alone, (12, 24) was accepted from 1.75 kHz, where it rang by
-/// 3.9 kN peak to peak at 5 km/h and 6.7 kN at 150 km/h (measured).
+/// relabelling of coarse elements: (8, 16) ripples by 26 N at 5 km/h at 10 kHz too), and Fx
+/// within 2 %. When each mode was checked alone, (12, 24) was accepted from 1.75 kHz, where it
+/// rang by 3.9 kN peak to peak at 5 km/h and 6.7 kN at 150 km/h (measured). While the tread's
+/// shear spring lagged the belt by a step (see
+/// `the_tread_shear_damping_is_the_tires_at_any_rate`), (8, 16) at 2 kHz rang in Fx by 300 to
+/// 700 N at 30 km/h.
 #[test]
 fn every_size_at_the_lowest_rate_it_is_accepted_rolls_steadily() {
     let (p, r0) = params();
@@ -292,12 +299,93 @@ fn every_size_at_the_lowest_rate_it_is_accepted_rolls_steadily() {
     ];
     for (size, (rate, ripple)) in &runs {
         eprintln!(
-            "{size} from {rate} Hz: Fz peak to peak (N) and mean (N) at {speeds:?} km/h: {ripple:.1?}"
+            "{size} from {rate} Hz: Fz peak to peak (N) and mean (N), Fx peak to peak (N), at {speeds:?} km/h: {ripple:.1?}"
         );
-        for (pp, mean) in ripple {
+        for (pp, mean, fx_pp) in ripple {
             assert!(*pp < 0.05 * mean, "{size} at {rate} Hz: {pp} N of {mean} N");
+            assert!(
+                *fx_pp < 0.02 * mean,
+                "{size} at {rate} Hz: Fx {fx_pp} N, Fz {mean} N"
+            );
         }
     }
+}
+
+/// Standing 14.5 mm down with the wheel free, a 5 ms drive torque of 100 N m sets the wheel and
+/// the belt rocking on the tread's shear (the fore/aft mode, near 27 Hz). Returns its
+/// frequency (Hz) and decay rate (1/s), from the extrema of Fx 30 to 400 ms after the pulse:
+/// the mean spacing of the extrema, and a least-squares line through `ln |Fx − mean|`.
+fn rocking<const NN: usize, const MM: usize>(p: &TireParams, r0: f64, rate: f64) -> (f64, f64) {
+    let c = Coefficients::<f64, NN, MM>::new(p, rate).unwrap();
+    let mut settling = *p;
+    settling.damping_ratios = [0.5; 3];
+    let cs = Coefficients::<f64, NN, MM>::new(&settling, rate).unwrap_or_else(|_| c.clone());
+    let mut s = State::<f64, NN, MM>::rest();
+    let dt = 1.0 / rate;
+    let input = |spin| Input {
+        spindle_position: [0.0, r0 - 0.0145],
+        spindle_velocity: [0.0; 2],
+        spin,
+        friction: 1.0,
+        road: &FlatRoad as &dyn RoadProfile<f64>,
+    };
+    for i in 0..(rate as usize) {
+        let co = if i < (rate * 0.5) as usize { &cs } else { &c };
+        step(co, &mut s, &input(Spin::Speed(0.0)));
+    }
+    let mut fx = Vec::new();
+    for i in 0..(0.4 * rate) as usize {
+        let t = i as f64 * dt;
+        let torque = if t < 0.005 { 100.0 } else { 0.0 };
+        let o = step(&c, &mut s, &input(Spin::Torque(torque)));
+        assert!(
+            o.flags.has(Flags::CONTACT) && !o.flags.has(Flags::SLIDING),
+            "{o:?}"
+        );
+        fx.push((t, o.fx));
+    }
+    let tail: Vec<(f64, f64)> = fx.into_iter().filter(|(t, _)| *t >= 0.03).collect();
+    let mean = tail.iter().map(|x| x.1).sum::<f64>() / tail.len() as f64;
+    let ext: Vec<(f64, f64)> = tail
+        .windows(3)
+        .filter(|w| {
+            let (a, b, c) = (w[0].1 - mean, w[1].1 - mean, w[2].1 - mean);
+            (b.abs() > a.abs() && b.abs() >= c.abs()) && (a * b > 0.0 && b * c > 0.0)
+        })
+        .map(|w| (w[1].0, (w[1].1 - mean).abs().ln()))
+        .collect();
+    assert!(ext.len() >= 8, "{} extrema", ext.len());
+    let n = ext.len() as f64;
+    let (st, sy) = ext.iter().fold((0.0, 0.0), |(a, b), e| (a + e.0, b + e.1));
+    let (tm, ym) = (st / n, sy / n);
+    let (sxy, sxx) = ext.iter().fold((0.0, 0.0), |(a, b), e| {
+        (a + (e.0 - tm) * (e.1 - ym), b + (e.0 - tm) * (e.0 - tm))
+    });
+    let half_period = (ext[ext.len() - 1].0 - ext[0].0) / (n - 1.0);
+    (0.5 / half_period, -sxy / sxx)
+}
+
+/// The tread's shear spring acts with the shear deflection at the start of the step, where the
+/// belt is when the normal force is taken, so the shear's damping is the tire's own at every
+/// rate: the fore/aft rocking on the footprint's shear decays alike at 2.5 and 40 kHz. (With the
+/// deflection of the step before, the spring lagged the belt by one step, a damper of −ks·dt
+/// per area beside the tread's 2.0e4 N s/m^3: −2.4e4 at 2.5 kHz, −1.5e3 at 40 kHz.)
+#[test]
+fn the_tread_shear_damping_is_the_tires_at_any_rate() {
+    let (p, r0) = params();
+    let (f_slow, d_slow) = rocking::<12, 24>(&p, r0, 2_500.0);
+    let (f_fast, d_fast) = rocking::<12, 24>(&p, r0, 40_000.0);
+    eprintln!(
+        "rocking mode: {f_slow:.2} Hz, decay {d_slow:.2} 1/s at 2.5 kHz; {f_fast:.2} Hz, {d_fast:.2} 1/s at 40 kHz"
+    );
+    assert!(
+        d_fast > 0.0 && (d_slow / d_fast - 1.0).abs() < 0.05,
+        "{d_slow} / {d_fast} 1/s"
+    );
+    assert!(
+        (f_slow / f_fast - 1.0).abs() < 0.02,
+        "{f_slow} / {f_fast} Hz"
+    );
 }
 
 /// `Flags::WINDOW_EDGE` says that an element at either end of the footprint window (0.5 rad

@@ -1078,7 +1078,14 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
         contacts += 1;
         contact_rays += hits[j];
         let slide = vel[0] * tan[0] + vel[1] * tan[1];
-        let u = s.shear[j];
+        // The shear deflection where the belt is at the start of the step, where the normal
+        // force is taken too. (`s.shear` lags it by one step: the modes move by dt times their
+        // updated velocity, the shear by dt times the slip found here. Taken from `s.shear`
+        // alone, the spring's force lagged the belt by one step, which acts as a damper of
+        // −ks·dt per area beside the tread's own csh: at (8, 16) and 2 kHz the 6.0e7 N/m³ tread
+        // on 2.0e4 N s/m³ then rang by itself, Fx 300 to 700 N peak to peak at 126 Hz rolling
+        // at 30 km/h.)
+        let u = s.shear[j] + dt * slide;
         let trial = c.ks * u + c.csh * slide;
         // Below the least limit the law gives the element sticks whatever its slip speed, and
         // its friction coefficient (a division) is not needed. Exactly the same decision:
@@ -1092,7 +1099,7 @@ pub fn step<T: Float, R: RoadProfile<T> + ?Sized, const N: usize, const M: usize
             mu * fn_
         };
         let fs = if stick_for_sure || trial.abs() <= limit {
-            s.shear[j] = u + dt * slide;
+            s.shear[j] = u;
             trial
         } else {
             flags |= Flags::SLIDING;
