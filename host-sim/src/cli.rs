@@ -105,6 +105,12 @@ pub struct WcetArgs {
     /// Step rate [Hz].
     #[arg(long, value_name = "HZ", default_value_t = 10_000.0)]
     pub rate_hz: f64,
+    /// Ring modes N of the reduced model (a supported size with --elements).
+    #[arg(long, value_name = "N", default_value_t = ringtire::reduced::DEFAULT_N)]
+    pub modes: usize,
+    /// Contact elements M of the reduced model.
+    #[arg(long, value_name = "M", default_value_t = ringtire::reduced::DEFAULT_M)]
+    pub elements: usize,
     /// Length of the run [s] (ignored with --steps).
     #[arg(long, value_name = "S", default_value_t = 10.0)]
     pub seconds: f64,

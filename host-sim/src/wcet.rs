@@ -22,9 +22,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// One tire of the rig: coefficients, state and its position along the road.
-pub struct Tire {
-    coefficients: Arc<Coefficients<f64, DEFAULT_N, DEFAULT_M>>,
-    state: State<f64, DEFAULT_N, DEFAULT_M>,
+pub struct Tire<const N: usize = DEFAULT_N, const M: usize = DEFAULT_M> {
+    coefficients: Arc<Coefficients<f64, N, M>>,
+    state: State<f64, N, M>,
     x: f64,
     first: bool,
 }
@@ -108,15 +108,26 @@ pub struct CoreResult {
 
 const SPEED: f64 = 30.0 / 3.6;
 
-/// Builds `n` tires on the default tire file's coefficients at `rate_hz`.
+/// Builds `n` tires of the default size on the tire file's coefficients at `rate_hz`.
 ///
 /// # Errors
 /// Setup errors of the tire file or the coefficients.
 pub fn tires(tire: &TireFile, rate_hz: f64, n: usize) -> Result<Vec<Tire>> {
+    tires_sized::<DEFAULT_N, DEFAULT_M>(tire, rate_hz, n)
+}
+
+/// As [`tires`], of size `(N, M)`.
+///
+/// # Errors
+/// Setup errors of the tire file or the coefficients.
+pub fn tires_sized<const N: usize, const M: usize>(
+    tire: &TireFile,
+    rate_hz: f64,
+    n: usize,
+) -> Result<Vec<Tire<N, M>>> {
     let p = params_from_tire(tire)?;
     let c = Arc::new(
-        Coefficients::<f64, DEFAULT_N, DEFAULT_M>::new(&p, rate_hz)
-            .map_err(|e| Error::option("--rate-hz", e))?,
+        Coefficients::<f64, N, M>::new(&p, rate_hz).map_err(|e| Error::option("--rate-hz", e))?,
     );
     Ok((0..n)
         .map(|i| Tire {
@@ -132,8 +143,8 @@ pub fn tires(tire: &TireFile, rate_hz: f64, n: usize) -> Result<Vec<Tire>> {
 /// tire timed. Allocates nothing (the histograms are sized beforehand and do not grow).
 /// `evict`, when given, is written through after each period (cold caches); deadlines then
 /// restart after the eviction and overruns are not counted.
-pub fn timed_loop(
-    tires: &mut [Tire],
+pub fn timed_loop<const N: usize, const M: usize>(
+    tires: &mut [Tire<N, M>],
     road: &PeriodicCleat,
     period: Duration,
     periods: u64,
@@ -228,16 +239,40 @@ pub struct WcetOptions {
     pub load: bool,
     /// Evict the caches between periods.
     pub cold: bool,
+    /// Ring modes N and contact elements M: a supported size (`reduced_host::SIZES`).
+    pub size: (usize, usize),
 }
 
 /// Runs the rig: returns the per-core results and whether mlockall succeeded.
 ///
 /// # Errors
-/// Setup errors.
+/// Setup errors, an unsupported size.
 pub fn run_rig(tire: &TireFile, o: WcetOptions) -> Result<(Vec<CoreResult>, bool)> {
+    // One instance per supported size (`reduced_host::SIZES`).
+    macro_rules! sized {
+        ($($n:literal, $m:literal);*) => {
+            match o.size {
+                $(($n, $m) => run_rig_sized::<$n, $m>(tire, o),)*
+                (n, m) => Err(Error::option(
+                    "--modes/--elements",
+                    format!(
+                        "({n}, {m}) is not a supported size; use one of {:?}",
+                        crate::reduced_host::SIZES
+                    ),
+                )),
+            }
+        };
+    }
+    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
+}
+
+fn run_rig_sized<const N: usize, const M: usize>(
+    tire: &TireFile,
+    o: WcetOptions,
+) -> Result<(Vec<CoreResult>, bool)> {
     use std::sync::Barrier;
     let cores = core_affinity::get_core_ids().unwrap_or_default();
-    let all = tires(tire, o.rate_hz, o.tires)?;
+    let all = tires_sized::<N, M>(tire, o.rate_hz, o.tires)?;
     let period = Duration::from_secs_f64(1.0 / o.rate_hz);
     let stop = Arc::new(AtomicBool::new(false));
     let threads = 2 + if o.load { 2 } else { 0 };
@@ -275,7 +310,7 @@ pub fn run_rig(tire: &TireFile, o: WcetOptions) -> Result<(Vec<CoreResult>, bool
             );
         }
     }
-    let mut split: Vec<Vec<Tire>> = vec![Vec::new(), Vec::new()];
+    let mut split: Vec<Vec<Tire<N, M>>> = vec![Vec::new(), Vec::new()];
     for (i, t) in all.into_iter().enumerate() {
         split[i % 2].push(t);
     }
@@ -383,9 +418,11 @@ pub fn run(args: &crate::cli::WcetArgs) -> Result<()> {
     };
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
     out.human(&format!(
-        "wcet: {} tires of {} (reduced model f64, N = {DEFAULT_N}, M = {DEFAULT_M}) at {} Hz on 2 cores, {periods} periods ({:.1} s), 30 km/h over a 10 mm cleat every 3 m{}{}",
+        "wcet: {} tires of {} (reduced model f64, N = {}, M = {}) at {} Hz on 2 cores, {periods} periods ({:.1} s), 30 km/h over a 10 mm cleat every 3 m{}{}",
         args.tires,
         tire.name,
+        args.modes,
+        args.elements,
         args.rate_hz,
         periods as f64 / args.rate_hz,
         if args.load { ", with a memory load on both cores" } else { "" },
@@ -399,6 +436,7 @@ pub fn run(args: &crate::cli::WcetArgs) -> Result<()> {
             periods,
             load: args.load,
             cold: args.cold,
+            size: (args.modes, args.elements),
         },
     )?;
     let mut t = crate::output::Table::new(&[
@@ -446,7 +484,7 @@ pub fn run(args: &crate::cli::WcetArgs) -> Result<()> {
         if locked { "memory locked" } else { "not permitted, memory not locked" }
     ));
     out.json(&json!({
-        "tire": tire.name, "tires": args.tires, "rate_hz": args.rate_hz, "periods": periods, "load": args.load, "cold": args.cold,
+        "tire": tire.name, "tires": args.tires, "n": args.modes, "m": args.elements, "rate_hz": args.rate_hz, "periods": periods, "load": args.load, "cold": args.cold,
         "mlockall": locked, "cores": results.iter().map(core_json).collect::<Vec<_>>(),
     }));
     if let Some(path) = &args.plot {

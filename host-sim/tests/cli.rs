@@ -640,7 +640,27 @@ fn wcet_prints_the_summary_and_never_crashes_on_privileges() {
         assert!(c["overruns"].is_u64() && c["sched_fifo"].is_boolean() && c["pinned"].is_boolean());
     }
     assert!(v["mlockall"].is_boolean());
+    assert_eq!((v["n"].as_u64(), v["m"].as_u64()), (Some(16), Some(64)));
     fails_with(&ringtire(&["wcet", "--rate-hz", "100"]), &["--rate-hz"]);
+    // Another size, and one that is not supported.
+    let o = ringtire(&[
+        "wcet",
+        "--seconds",
+        "0.1",
+        "--modes",
+        "12",
+        "--elements",
+        "24",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!((v["n"].as_u64(), v["m"].as_u64()), (Some(12), Some(24)));
+    assert!(stderr(&o).contains("N = 12, M = 24"));
+    fails_with(
+        &ringtire(&["wcet", "--modes", "9", "--elements", "24"]),
+        &["--modes/--elements", "not a supported size"],
+    );
 }
 
 #[test]

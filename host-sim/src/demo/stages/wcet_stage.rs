@@ -19,6 +19,7 @@ pub fn wcet(ctx: &mut Context, pb: &ProgressBar) -> Result<()> {
             periods: (cfg.wcet_seconds * rate).round() as u64,
             load: false,
             cold: false,
+            size: (ringtire::reduced::DEFAULT_N, ringtire::reduced::DEFAULT_M),
         },
     )?;
     pb.inc(1);
