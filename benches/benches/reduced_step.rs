@@ -1,5 +1,6 @@
 //! Speed of one step of the reduced model, rolling at 30 km/h under 4450 N on a flat road,
-//! f32 and f64, at the default (N, M) = (16, 64), at the earlier default (24, 48) and at (12, 24).
+//! f32 and f64, at the default (N, M) = (16, 64) and at every other supported size: (24, 48)
+//! (the earlier default), (12, 24), (8, 16), (16, 32) and (32, 64), all at 10 kHz.
 //! Run: `cargo bench -p ringtire-benches --bench reduced_step`.
 #![allow(
     missing_docs,
@@ -67,6 +68,12 @@ fn bench(c: &mut Criterion) {
     bench_one::<f64, 24, 48>(c, "reduced_step_f64_N24_M48");
     bench_one::<f32, 12, 24>(c, "reduced_step_f32_N12_M24");
     bench_one::<f64, 12, 24>(c, "reduced_step_f64_N12_M24");
+    bench_one::<f32, 8, 16>(c, "reduced_step_f32_N8_M16");
+    bench_one::<f64, 8, 16>(c, "reduced_step_f64_N8_M16");
+    bench_one::<f32, 16, 32>(c, "reduced_step_f32_N16_M32");
+    bench_one::<f64, 16, 32>(c, "reduced_step_f64_N16_M32");
+    bench_one::<f32, 32, 64>(c, "reduced_step_f32_N32_M64");
+    bench_one::<f64, 32, 64>(c, "reduced_step_f64_N32_M64");
 }
 
 criterion_group!(benches, bench);

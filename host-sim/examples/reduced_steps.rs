@@ -1,18 +1,19 @@
-//! Steps the reduced model (default N and M) rolling at 30 km/h on a flat road under 4450 N:
-//! `reduced_steps f32|f64 STEPS`. Used for instruction counts per step under callgrind:
-//! run with STEPS and with 0, subtract, divide by STEPS.
+//! Steps the reduced model rolling at 30 km/h on a flat road under 4450 N, at 10 kHz:
+//! `reduced_steps f32|f64 STEPS [N:M]` (default size 16:64; any supported size). Used for
+//! instruction counts per step under callgrind: run with STEPS and with 0, subtract, divide by
+//! STEPS.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ringtire::float::Float;
-use ringtire::reduced::{Coefficients, DEFAULT_M, DEFAULT_N, FlatRoad, Input, Spin, State, step};
+use ringtire::reduced::{Coefficients, FlatRoad, Input, Spin, State, step};
 use ringtire_host_sim::reduced_host::params_from_tire;
 use ringtire_host_sim::tire_file::TireFile;
 
-fn run<T: Float>(steps: usize) -> f64 {
+fn run<T: Float, const N: usize, const M: usize>(steps: usize) -> f64 {
     let tire = TireFile::load_or_default(None).expect("tire");
     let p = params_from_tire(&tire).expect("params");
-    let c = Coefficients::<T, DEFAULT_N, DEFAULT_M>::new(&p, 10_000.0).expect("coefficients");
-    let mut s = State::<T, DEFAULT_N, DEFAULT_M>::rest();
+    let c = Coefficients::<T, N, M>::new(&p, 10_000.0).expect("coefficients");
+    let mut s = State::<T, N, M>::rest();
     let road = FlatRoad;
     let v = T::from_f64(30.0 / 3.6);
     let z = T::from_f64(0.392 - 0.0145);
@@ -44,10 +45,21 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "f32".into());
     let steps: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(10_000);
-    let acc = if kind == "f64" {
-        run::<f64>(steps)
-    } else {
-        run::<f32>(steps)
-    };
-    println!("{kind} {steps} steps, sum Fz {acc:.3}");
+    let size = args.next().unwrap_or_else(|| "16:64".into());
+    macro_rules! sized {
+        ($($n:literal, $m:literal);*) => {
+            match (size.as_str(), kind == "f64") {
+                $(
+                    (s, false) if s == concat!($n, ":", $m) => run::<f32, $n, $m>(steps),
+                    (s, true) if s == concat!($n, ":", $m) => run::<f64, $n, $m>(steps),
+                )*
+                _ => {
+                    eprintln!("reduced_steps: {size} is not a supported size N:M");
+                    std::process::exit(2);
+                }
+            }
+        };
+    }
+    let acc = sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64);
+    println!("{kind} {steps} steps at {size}, sum Fz {acc:.3}");
 }
