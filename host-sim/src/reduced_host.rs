@@ -19,6 +19,33 @@ pub const SETTLE_DAMPING: f64 = 0.5;
 /// The (N, M) pairs the host supports.
 pub const SIZES: [(usize, usize); 6] = [(8, 16), (12, 24), (16, 32), (16, 64), (24, 48), (32, 64)];
 
+/// The error for a size that is not in [`SIZES`], naming the options that chose it.
+#[must_use]
+pub fn unsupported_size(n: usize, m: usize) -> Error {
+    Error::option(
+        "--modes/--elements",
+        format!("({n}, {m}) is not a supported size; use one of {SIZES:?}"),
+    )
+}
+
+/// Calls `f::<N, M>(args)` (after any leading generic arguments given as `f::<T>`) for the
+/// runtime size `size = (n, m)`, one instance per entry of [`SIZES`]; an unsupported size is
+/// [`unsupported_size`]'s error.
+macro_rules! with_size {
+    ($size:expr, $f:ident $(::<$($pre:ty),*>)? ($($arg:expr),* $(,)?)) => {
+        match $size {
+            (8, 16) => $f::<$($($pre,)*)? 8, 16>($($arg),*),
+            (12, 24) => $f::<$($($pre,)*)? 12, 24>($($arg),*),
+            (16, 32) => $f::<$($($pre,)*)? 16, 32>($($arg),*),
+            (16, 64) => $f::<$($($pre,)*)? 16, 64>($($arg),*),
+            (24, 48) => $f::<$($($pre,)*)? 24, 48>($($arg),*),
+            (32, 64) => $f::<$($($pre,)*)? 32, 64>($($arg),*),
+            (n, m) => Err($crate::reduced_host::unsupported_size(n, m)),
+        }
+    };
+}
+pub(crate) use with_size;
+
 /// The reduced model's parameters from a tire file (the same data as the full model's).
 ///
 /// # Errors
@@ -198,18 +225,7 @@ fn make<const N: usize, const M: usize>(
 /// # Errors
 /// An unsupported size, a bad rate, or unstable coefficients.
 pub fn build(p: &TireParams, rate_hz: f64, n: usize, m: usize) -> Result<Box<dyn ReducedModel>> {
-    match (n, m) {
-        (8, 16) => make::<8, 16>(p, rate_hz),
-        (12, 24) => make::<12, 24>(p, rate_hz),
-        (16, 32) => make::<16, 32>(p, rate_hz),
-        (24, 48) => make::<24, 48>(p, rate_hz),
-        (32, 64) => make::<32, 64>(p, rate_hz),
-        (16, 64) => make::<16, 64>(p, rate_hz),
-        _ => Err(Error::option(
-            "--modes/--elements",
-            format!("({n}, {m}) is not a supported size; use one of {SIZES:?}"),
-        )),
-    }
+    with_size!((n, m), make(p, rate_hz))
 }
 
 /// Steps at a fixed spindle (no spin) with the settling coefficients, on a road of friction
@@ -354,6 +370,22 @@ impl RoadProfile<f64> for DrumRoad<'_> {
 mod tests {
     use super::*;
     use crate::full::{Cleat, CleatShape, Road, Surface};
+
+    /// `with_size!` has an instance for every entry of `SIZES` and refuses any other.
+    #[test]
+    fn every_supported_size_dispatches() {
+        fn size<const N: usize, const M: usize>() -> Result<(usize, usize)> {
+            Ok((N, M))
+        }
+        for (n, m) in SIZES {
+            assert_eq!(with_size!((n, m), size()).unwrap(), (n, m));
+        }
+        let e = with_size!((9, 16), size()).unwrap_err().to_string();
+        assert!(
+            e.contains("--modes/--elements") && e.contains("(9, 16)"),
+            "{e}"
+        );
+    }
 
     /// `least_rate` against the constructor: accepted there, refused 10 Hz lower.
     #[test]

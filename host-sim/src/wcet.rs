@@ -248,22 +248,7 @@ pub struct WcetOptions {
 /// # Errors
 /// Setup errors, an unsupported size.
 pub fn run_rig(tire: &TireFile, o: WcetOptions) -> Result<(Vec<CoreResult>, bool)> {
-    // One instance per supported size (`reduced_host::SIZES`).
-    macro_rules! sized {
-        ($($n:literal, $m:literal);*) => {
-            match o.size {
-                $(($n, $m) => run_rig_sized::<$n, $m>(tire, o),)*
-                (n, m) => Err(Error::option(
-                    "--modes/--elements",
-                    format!(
-                        "({n}, {m}) is not a supported size; use one of {:?}",
-                        crate::reduced_host::SIZES
-                    ),
-                )),
-            }
-        };
-    }
-    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
+    crate::reduced_host::with_size!(o.size, run_rig_sized(tire, o))
 }
 
 fn run_rig_sized<const N: usize, const M: usize>(

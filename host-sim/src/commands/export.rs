@@ -70,25 +70,12 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         ));
     }
     let tire = TireFile::load_or_default(args.tire.as_deref())?;
-    // One instance per supported size (`reduced_host::SIZES`) and scalar.
-    macro_rules! sized {
-        ($($n:literal, $m:literal);*) => {
-            match (args.modes, args.elements, args.f64) {
-                $(
-                    ($n, $m, false) => export::<f32, $n, $m>(args, &tire),
-                    ($n, $m, true) => export::<f64, $n, $m>(args, &tire),
-                )*
-                (n, m, _) => Err(Error::option(
-                    "--modes/--elements",
-                    format!(
-                        "({n}, {m}) is not a supported size; use one of {:?}",
-                        crate::reduced_host::SIZES
-                    ),
-                )),
-            }
-        };
+    let size = (args.modes, args.elements);
+    if args.f64 {
+        crate::reduced_host::with_size!(size, export::<f64>(args, &tire))
+    } else {
+        crate::reduced_host::with_size!(size, export::<f32>(args, &tire))
     }
-    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
 }
 
 /// What was exported, for the summary.

@@ -388,22 +388,7 @@ fn read(path: &Path) -> Result<Vec<u8>> {
 }
 
 fn check_command(a: &ReplayCheckArgs) -> Result<()> {
-    // One instance per supported size (`reduced_host::SIZES`).
-    macro_rules! sized {
-        ($($n:literal, $m:literal);*) => {
-            match (a.modes, a.elements) {
-                $(($n, $m) => check_sized::<$n, $m>(a),)*
-                (n, m) => Err(Error::option(
-                    "--modes/--elements",
-                    format!(
-                        "({n}, {m}) is not a supported size; use one of {:?}",
-                        crate::reduced_host::SIZES
-                    ),
-                )),
-            }
-        };
-    }
-    sized!(8, 16; 12, 24; 16, 32; 16, 64; 24, 48; 32, 64)
+    crate::reduced_host::with_size!((a.modes, a.elements), check_sized(a))
 }
 
 fn check_sized<const N: usize, const M: usize>(a: &ReplayCheckArgs) -> Result<()> {
