@@ -81,23 +81,34 @@ cargo run -q --release -p ringtire-host-sim -- replay export --out "$run_dir/rep
 
 step "instruction-count plugin"
 gcc -O2 -Wall -Wextra -Werror -shared -fPIC -o "$out/libstep_count.so" "$fw/qemu-plugin/step_count.c"
-sym() { "$llvm/llvm-nm" -S "$elf" | awk -v s="$1" '$4 == s { print $1 " " $2 }'; }
-read -r begin _ <<<"$(sym ringtire_step_begin)"
-read -r end _ <<<"$(sym ringtire_step_end)"
-read -r systick systick_len <<<"$(sym SysTick)"
-[ -n "$begin" ] && [ -n "$end" ] && [ -n "$systick" ] || { echo "error: marker or SysTick symbol missing" >&2; exit 1; }
+
+# replay ELF DIR COUNTS RAW LOG [PROFILE]: runs ELF in QEMU from DIR (where its replay files
+# are), with the plugin counting the instructions between the step markers (SysTick's excluded)
+# into COUNTS (and where each ran into PROFILE, if given); the defmt stream goes to RAW, QEMU's
+# stderr to LOG. Fails with the decoded log if the firmware does not exit with success.
+replay() {
+  local elf=$1 dir=$2 counts=$3 raw=$4 log=$5 profile=${6:-}
+  local begin end systick systick_len
+  sym() { "$llvm/llvm-nm" -S "$elf" | awk -v s="$1" '$4 == s { print $1 " " $2 }'; }
+  read -r begin _ <<<"$(sym ringtire_step_begin)"
+  read -r end _ <<<"$(sym ringtire_step_end)"
+  read -r systick systick_len <<<"$(sym SysTick)"
+  [ -n "$begin" ] && [ -n "$end" ] && [ -n "$systick" ] || { echo "error: marker or SysTick symbol missing in $elf" >&2; exit 1; }
+  (cd "$dir" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+    -semihosting-config enable=on,target=native -kernel "$elf" \
+    -plugin "$out/libstep_count.so,begin=0x$begin,end=0x$end,exclude=0x$systick+0x$systick_len,out=$counts${profile:+,profile=$profile}" \
+    >"$raw" 2>"$log") || {
+    echo "error: $elf did not exit with success in $dir; its log:" >&2
+    defmt-print -e "$elf" <"$raw" >&2 || true
+    cat "$log" >&2
+    exit 1
+  }
+}
 
 step "QEMU replay (mps2-an386, Cortex-M4F), twice"
 for run in 1 2; do
-  (cd "$run_dir" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
-    -semihosting-config enable=on,target=native -kernel "$elf" \
-    -plugin "$out/libstep_count.so,begin=0x$begin,end=0x$end,exclude=0x$systick+0x$systick_len,out=$out/counts$run.txt${PROFILE:+,profile=$out/profile$run.txt}" \
-    >"$out/defmt$run.raw" 2>"$out/qemu$run.log") || {
-    echo "error: the firmware did not exit with success (run $run); its log:" >&2
-    defmt-print -e "$elf" <"$out/defmt$run.raw" >&2 || true
-    cat "$out/qemu$run.log" >&2
-    exit 1
-  }
+  replay "$elf" "$run_dir" "$out/counts$run.txt" "$out/defmt$run.raw" "$out/qemu$run.log" \
+    "${PROFILE:+$out/profile$run.txt}"
 done
 echo "the firmware exited with success"
 defmt-print -e "$elf" <"$out/defmt1.raw" >"$out/defmt.log"
@@ -162,20 +173,7 @@ small_model() {
   cp "$elf" "$dir/tire-node"
   local selfp="$dir/tire-node"
   cargo run -q --release -p ringtire-host-sim -- replay export --rate-hz "$rate" --steps "$steps" --out "$dir/replay/replay-inputs.bin"
-  local sb se ss ssl
-  read -r sb _ <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "ringtire_step_begin" { print $1 " " $2 }')"
-  read -r se _ <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "ringtire_step_end" { print $1 " " $2 }')"
-  read -r ss ssl <<<"$("$llvm/llvm-nm" -S "$selfp" | awk '$4 == "SysTick" { print $1 " " $2 }')"
-  [ -n "$sb" ] && [ -n "$se" ] && [ -n "$ss" ] || { echo "error: marker or SysTick symbol missing ($n, $m)" >&2; exit 1; }
-  (cd "$dir/replay" && timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
-    -semihosting-config enable=on,target=native -kernel "$selfp" \
-    -plugin "$out/libstep_count.so,begin=0x$sb,end=0x$se,exclude=0x$ss+0x$ssl,out=$dir/counts.txt" \
-    >"$dir/defmt.raw" 2>"$dir/qemu.log") || {
-    echo "error: the firmware with N = $n, M = $m did not exit with success; its log:" >&2
-    defmt-print -e "$selfp" <"$dir/defmt.raw" >&2 || true
-    cat "$dir/qemu.log" >&2
-    exit 1
-  }
+  replay "$selfp" "$dir/replay" "$dir/counts.txt" "$dir/defmt.raw" "$dir/qemu.log"
   defmt-print -e "$selfp" <"$dir/defmt.raw" >"$dir/defmt.log"
   grep -E "tire node|replay done|stack" "$dir/defmt.log"
   grep -q "replay done: $steps of $steps frames stepped" "$dir/defmt.log" || { echo "error: N = $n, M = $m did not step every frame" >&2; exit 1; }
