@@ -26,7 +26,8 @@ pub enum CoefficientError {
         /// `None` without contact, and for the torsion mode (which is always checked on the
         /// tread's shear); in contact, the stiffness per unit modal mass that the step takes
         /// explicitly, (rad/s)²: the loaded elements on the stiffest combination of the modes
-        /// (a dent under the footprint), which the check puts on every mode.
+        /// (a dent under the footprint), radially plus along the belt (the tread's shear),
+        /// which the check puts on every mode.
         contact_stiffness: Option<f64>,
     },
     /// The contact elements are farther apart than [`MAX_ELEMENT_SPACING`] (too few elements
@@ -234,6 +235,9 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     /// The step rate, Hz.
     pub rate_hz: f64,
 }
+
+/// The shapes of a mode pair's amplitudes `a_k`, `b_k` at element j, as `shape(k, j)`.
+type ModeShape<'a> = &'a dyn Fn(usize, usize) -> (f64, f64);
 
 /// `tan(x)` by its Taylor series to x⁷ (|x| <= 0.5 is all the stability check admits).
 #[inline]
@@ -721,62 +725,106 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
     /// up to about N times what one mode carries. Power iteration from a start with every
     /// mode in it (the matrix is symmetric and positive semi-definite) until its Rayleigh
     /// quotient changes by less than 1e-9 of itself (at most 500 rounds), taken 1 % larger.
+    /// (The check takes it with the tread's shear: [`Self::stiffest_combination`].)
+    #[cfg(test)]
     fn contact_stiffness(&self, kn: f64) -> f64 {
+        self.stiffest_combination(kn, 0.0).0
+    }
+
+    /// The same for the tread's shear alone, `ks` per element along the belt: the modes'
+    /// tangential shapes `(−sin nφ_j, cos nφ_j)/n` (the belt's tangential displacement
+    /// `v = Σ (−a_n sin nφ + b_n cos nφ)/n`), (rad/s)².
+    #[cfg(test)]
+    fn shear_stiffness(&self, ks: f64) -> f64 {
+        self.stiffest_combination(0.0, ks).0
+    }
+
+    /// The largest eigenvalue of `M^−½·(K_r + K_t)·M^−½` over the loaded elements, with
+    /// `K_r = kn·Σ_j φ_j·φ_jᵀ` on the modes' radial shapes (see [`Self::contact_stiffness`]) and
+    /// `K_t = ks·Σ_j τ_j·τ_jᵀ` on their tangential ones (the tread's shear), taken 1 % larger,
+    /// and the radial part's share of it at its eigenvector (`xᵀK_r x / xᵀ(K_r + K_t)x`), by
+    /// power iteration.
+    fn stiffest_combination(&self, kn: f64, ks: f64) -> (f64, f64) {
         let scale: [f64; N] = core::array::from_fn(|k| libm::sqrt(self.inv_m[k].to_f64()));
+        let radial = |k: usize, j: usize| (self.cs[k][j].to_f64(), self.sn[k][j].to_f64());
+        let tangential = |k: usize, j: usize| {
+            let inv_n = self.inv_n[k].to_f64();
+            (
+                -self.sn[k][j].to_f64() * inv_n,
+                self.cs[k][j].to_f64() * inv_n,
+            )
+        };
         let mut x = [[1.0f64; N]; 2];
-        let mut lambda = 0.0f64;
+        let (mut lambda, mut share) = (0.0f64, 1.0f64);
         for round in 0..500 {
-            let mut y = [[0.0f64; N]; 2];
+            let mut y = [[[0.0f64; N]; 2]; 2];
             for j in Self::loaded_elements() {
-                let mut s = 0.0;
-                for k in 0..N {
-                    s += scale[k]
-                        * (x[0][k] * self.cs[k][j].to_f64() + x[1][k] * self.sn[k][j].to_f64());
-                }
-                for k in 0..N {
-                    y[0][k] += kn * s * scale[k] * self.cs[k][j].to_f64();
-                    y[1][k] += kn * s * scale[k] * self.sn[k][j].to_f64();
+                let parts: [(f64, ModeShape<'_>); 2] = [(kn, &radial), (ks, &tangential)];
+                for (p, (stiffness, shape)) in parts.into_iter().enumerate() {
+                    let mut s = 0.0;
+                    for k in 0..N {
+                        let (sa, sb) = shape(k, j);
+                        s += scale[k] * (x[0][k] * sa + x[1][k] * sb);
+                    }
+                    for k in 0..N {
+                        let (sa, sb) = shape(k, j);
+                        y[p][0][k] += stiffness * s * scale[k] * sa;
+                        y[p][1][k] += stiffness * s * scale[k] * sb;
+                    }
                 }
             }
-            let (xy, xx, yy) = (0..N).fold((0.0, 0.0, 0.0), |(xy, xx, yy), k| {
-                (
-                    xy + x[0][k] * y[0][k] + x[1][k] * y[1][k],
-                    xx + x[0][k] * x[0][k] + x[1][k] * x[1][k],
-                    yy + y[0][k] * y[0][k] + y[1][k] * y[1][k],
-                )
-            });
+            let (mut xy, mut xy_radial, mut xx, mut yy) = (0.0, 0.0, 0.0, 0.0);
+            for k in 0..N {
+                let (ya, yb) = (y[0][0][k] + y[1][0][k], y[0][1][k] + y[1][1][k]);
+                xy += x[0][k] * ya + x[1][k] * yb;
+                xy_radial += x[0][k] * y[0][0][k] + x[1][k] * y[0][1][k];
+                xx += x[0][k] * x[0][k] + x[1][k] * x[1][k];
+                yy += ya * ya + yb * yb;
+            }
             let norm = libm::sqrt(yy);
             if !(norm > 0.0 && norm.is_finite() && xx > 0.0) {
-                return if norm == 0.0 { 0.0 } else { f64::INFINITY };
+                return if norm == 0.0 {
+                    (0.0, 1.0)
+                } else {
+                    (f64::INFINITY, 1.0)
+                };
             }
             let previous = lambda;
-            lambda = xy / xx;
+            (lambda, share) = (xy / xx, xy_radial / xy);
             for k in 0..N {
-                x[0][k] = y[0][k] / norm;
-                x[1][k] = y[1][k] / norm;
+                x[0][k] = (y[0][0][k] + y[1][0][k]) / norm;
+                x[1][k] = (y[0][1][k] + y[1][1][k]) / norm;
             }
             // Settled: what is left is far below the margin.
             if round >= 20 && libm::fabs(lambda - previous) <= 1e-9 * lambda {
                 break;
             }
         }
-        lambda * 1.01
+        (lambda * 1.01, share)
     }
 
     /// Spectral radius of every mode, free and fully loaded, at every checked spin.
     fn check_stability(&self, p: &TireParams, kn: f64, cn: f64) -> Result<(), CoefficientError> {
         let dt = self.dt.to_f64();
         let omega_max = p.max_speed / p.belt_radius;
-        let contact = self.contact_stiffness(kn);
+        let ks = self.ks.to_f64();
+        // The loaded elements' radial stiffness and the tread's shear on the stiffest
+        // combination of the modes, and the radial part's share of it there.
+        let (contact, radial_share) = self.stiffest_combination(kn, ks);
         for i in 0..=SPIN_CHECKS {
             let spin = omega_max * i as f64 / SPIN_CHECKS as f64;
             for k in 0..N {
                 let n = (k + 1) as f64;
                 // Free; loaded; loaded with the belt's tension at its floor (softest). The
-                // loaded elements' stiffness and damping are the largest any combination of
-                // the modes sees (`contact_stiffness`), taken explicitly, as the step takes them.
+                // loaded elements' stiffness is the largest any combination of the modes sees,
+                // radially and along the belt (the tread's shear), with the dampers of each in
+                // their share of it there, taken explicitly, as the step takes them.
                 let soft = self.fr_floor.to_f64() * self.gt[k].to_f64();
-                let (kl, cl) = (contact, contact * cn / kn);
+                let (kl, cl) = (
+                    contact,
+                    contact
+                        * (radial_share * cn / kn + (1.0 - radial_share) * self.csh.to_f64() / ks),
+                );
                 for (kc, cc, ks) in [(0.0, 0.0, 0.0), (kl, cl, 0.0), (kl, cl, soft)] {
                     let loaded = (kc > 0.0).then_some(kc);
                     let kk = self.kw[k].to_f64() - self.h[k].to_f64() * spin * spin + ks;
@@ -1003,5 +1051,50 @@ mod tests {
             "contact stiffness {found:.4e} (Jacobi {largest:.4e}), one mode at most {one_mode:.4e} (rad/s)^2"
         );
         assert!(largest > 3.0 * one_mode, "{largest} against {one_mode}");
+        // The tread's shear along the modes' tangential shapes, the same way.
+        let ks = c.ks.to_f64();
+        let tangential = |i: usize, j: usize| {
+            let k = i % N;
+            if i < N {
+                -c.sn[k][j] * c.inv_n[k]
+            } else {
+                c.cs[k][j] * c.inv_n[k]
+            }
+        };
+        let mut t = [[0.0f64; 2 * N]; 2 * N];
+        for i in 0..2 * N {
+            for l in 0..2 * N {
+                let s: f64 = loaded
+                    .clone()
+                    .map(|j| tangential(i, j) * tangential(l, j))
+                    .sum();
+                let (mi, ml) = (c.inv_m[i % N], c.inv_m[l % N]);
+                t[i][l] = -ks * s * libm::sqrt(mi * ml);
+            }
+        }
+        let largest_shear = -jacobi_least_eigenvalue(t, 2 * N);
+        let found_shear = c.shear_stiffness(ks);
+        eprintln!("shear stiffness {found_shear:.4e} (Jacobi {largest_shear:.4e}) (rad/s)^2");
+        assert!(
+            found_shear >= largest_shear && found_shear <= largest_shear * 1.011,
+            "{found_shear} against {largest_shear}"
+        );
+        // Both together, as the stability check takes them: the largest eigenvalue of the sum,
+        // below the sum of the two largest, and the radial part's share of it.
+        let mut both = a;
+        for i in 0..2 * N {
+            for l in 0..2 * N {
+                both[i][l] += t[i][l];
+            }
+        }
+        let largest_both = -jacobi_least_eigenvalue(both, 2 * N);
+        let (found_both, share) = c.stiffest_combination(kn, ks);
+        eprintln!("both {found_both:.4e} (Jacobi {largest_both:.4e}), radial share {share:.3}");
+        assert!(
+            found_both >= largest_both && found_both <= largest_both * 1.011,
+            "{found_both} against {largest_both}"
+        );
+        assert!(largest_both < largest + largest_shear && largest_both > largest);
+        assert!(share > 0.5 && share < 1.0, "{share}");
     }
 }
