@@ -496,15 +496,21 @@ fn export_writes_a_blob_the_core_accepts_and_rust_source() {
     let dir = std::env::temp_dir().join(format!("ringtire-export-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let (rs, bin) = (dir.join("c.rs"), dir.join("c.bin"));
-    let o = ringtire(&[
-        "export",
-        "--rust",
-        rs.to_str().expect("p"),
-        "--blob",
-        bin.to_str().expect("p"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let blob = std::fs::read(&bin).expect("blob");
+    // `ringtire export` with `extra` options into `rs` and `bin`: the blob it wrote.
+    let export = |extra: &[&str]| {
+        let mut args = vec![
+            "export",
+            "--rust",
+            rs.to_str().expect("p"),
+            "--blob",
+            bin.to_str().expect("p"),
+        ];
+        args.extend_from_slice(extra);
+        let o = ringtire(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(&bin).expect("blob")
+    };
+    let blob = export(&[]);
     let c = ringtire::reduced::Coefficients::<
         f32,
         { ringtire::reduced::DEFAULT_N },
@@ -536,21 +542,7 @@ fn export_writes_a_blob_the_core_accepts_and_rust_source() {
     );
     // Another size and rate: the blob is that size's, equal to coefficients built here, and
     // other sizes refuse it.
-    let o = ringtire(&[
-        "export",
-        "--modes",
-        "12",
-        "--elements",
-        "24",
-        "--rate-hz",
-        "2500",
-        "--rust",
-        rs.to_str().expect("p"),
-        "--blob",
-        bin.to_str().expect("p"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let blob = std::fs::read(&bin).expect("blob");
+    let blob = export(&["--modes", "12", "--elements", "24", "--rate-hz", "2500"]);
     let tire = ringtire_host_sim::tire_file::TireFile::load_or_default(None).expect("tire");
     let p = ringtire_host_sim::reduced_host::params_from_tire(&tire).expect("params");
     let here = ringtire::reduced::Coefficients::<f32, 12, 24>::new(&p, 2500.0).expect("new");

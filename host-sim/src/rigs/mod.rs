@@ -61,7 +61,12 @@ pub struct WindowEdge {
 impl WindowEdge {
     /// Counts `out` if it carries the flag, `at` being where the rig is.
     pub fn record(&mut self, out: &Output<f64>, at: f64) {
-        if out.flags.has(Flags::WINDOW_EDGE) {
+        self.count(out.flags.has(Flags::WINDOW_EDGE), at);
+    }
+
+    /// Counts one step or settled point at `at` if `reached`.
+    pub fn count(&mut self, reached: bool, at: f64) {
+        if reached {
             self.steps += 1;
             self.first.get_or_insert(at);
         }

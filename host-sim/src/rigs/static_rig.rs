@@ -183,9 +183,8 @@ pub fn run(args: &StaticArgs) -> Result<()> {
     }
     out.human(&t.render());
     let mut window_edge = super::WindowEdge::default();
-    for q in pts.iter().filter(|q| q.window_edge) {
-        window_edge.steps += 1;
-        window_edge.first.get_or_insert(q.deflection);
+    for q in &pts {
+        window_edge.count(q.window_edge, q.deflection);
     }
     if let Some(w) = window_edge.warning("load-deflection sweep", "settled point", |d| {
         format!("at {:.1} mm of deflection", d * 1e3)
