@@ -12,51 +12,24 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ringtire::float::Float;
-use ringtire::reduced::{Coefficients, FlatRoad, Input, Spin, State, step};
-use ringtire_host_sim::reduced_host::params_from_tire;
-use ringtire_host_sim::tire_file::TireFile;
+use ringtire_benches::flops::count_steps;
+use ringtire_benches::rolling::Rolling;
 use std::hint::black_box;
 
 fn bench_one<T: Float, const N: usize, const M: usize>(c: &mut Criterion, name: &str) {
-    let tire = TireFile::load_or_default(None).expect("tire");
-    let p = params_from_tire(&tire).expect("params");
-    let co = Coefficients::<T, N, M>::new(&p, 10_000.0).expect("coefficients");
-    let mut s = State::<T, N, M>::rest();
-    let road = FlatRoad;
-    let v = T::from_f64(30.0 / 3.6);
-    let z = T::from_f64(0.392 - 0.0145);
-    // Reach steady rolling contact first.
-    let mut x = T::ZERO;
-    for i in 0..3_000 {
-        let spin = if i == 0 {
-            Spin::Speed(T::from_f64(22.46))
-        } else {
-            Spin::Torque(T::ZERO)
-        };
-        step(
-            &co,
-            &mut s,
-            &Input {
-                spindle_position: [x, z],
-                spindle_velocity: [v, T::ZERO],
-                spin,
-                friction: T::ONE,
-                road: &road,
-            },
-        );
-        x += v * T::from_f64(1e-4);
-    }
+    // The FLOP count beside the time: the same scenario's operations, counted.
+    let ops = count_steps::<T, N, M>(1_000).expect("scenario");
+    println!(
+        "{name}: {:.0} FLOPs per step ({}-{}), measured by ringtire_benches::flops",
+        ops.flops_per_step(),
+        ops.least_flops,
+        ops.most_flops
+    );
+    let mut r = Rolling::<T, N, M>::new().expect("scenario");
     c.bench_function(name, |b| {
         b.iter(|| {
-            x += v * T::from_f64(1e-4);
-            let input = Input {
-                spindle_position: [black_box(x), z],
-                spindle_velocity: [v, T::ZERO],
-                spin: Spin::Torque(T::ZERO),
-                friction: T::ONE,
-                road: &road,
-            };
-            black_box(step(&co, &mut s, &input))
+            r.advance();
+            black_box(r.step())
         })
     });
 }
