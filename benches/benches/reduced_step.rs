@@ -12,13 +12,13 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ringtire::float::Float;
-use ringtire_benches::flops::count_steps;
+use ringtire_benches::flops::{Counted, count_steps};
 use ringtire_benches::rolling::Rolling;
 use std::hint::black_box;
 
 fn bench_one<T: Float, const N: usize, const M: usize>(c: &mut Criterion, name: &str) {
     // The FLOP count beside the time: the same scenario's operations, counted.
-    let ops = count_steps::<T, N, M>(1_000).expect("scenario");
+    let ops = count_steps::<Counted<T>, N, M>(1_000).expect("scenario");
     println!(
         "{name}: {:.0} FLOPs per step ({}-{}), measured by ringtire_benches::flops",
         ops.flops_per_step(),

@@ -14,7 +14,8 @@ use core::cmp::Ordering;
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 use ringtire::float::Float;
 
-/// Operation counts, by kind. Every field counts operations on [`Counted`] values.
+/// Operation counts, by kind. Every field counts operations on [`Counted`] and [`Narrow`]
+/// values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OpCounts {
     /// Additions (`+`, `+=`).
@@ -113,22 +114,109 @@ fn bump(kind: Kind) {
     });
 }
 
-/// The counts of this thread's operations on [`Counted`] values since it started; take the
+/// The counts of this thread's operations on [`Counted`] and [`Narrow`] values since it started; take the
 /// difference of two readings ([`OpCounts::since`]) for a stretch of code.
 #[must_use]
 pub fn counts() -> OpCounts {
     COUNTS.with(Cell::get)
 }
 
-/// A float that counts its operations (see the module's text). Arithmetic is that of `F`, so the
-/// results are `F`'s bits.
-#[derive(Clone, Copy, Debug, Default)]
-#[repr(transparent)]
-pub struct Counted<F>(pub F);
+/// Defines a counting float type: arithmetic of `F`, each operation counted (see the module's
+/// text). `$attr` sets its layout.
+macro_rules! counting_float {
+    ($(#[$doc:meta])* $name:ident, $attr:meta) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, Default)]
+        #[$attr]
+        pub struct $name<F>(pub F);
 
-macro_rules! binary {
-    ($tr:ident, $f:ident, $atr:ident, $af:ident, $kind:ident) => {
-        impl<F: Float> $tr for Counted<F> {
+        counting_binary!($name, Add, add, AddAssign, add_assign, Add);
+        counting_binary!($name, Sub, sub, SubAssign, sub_assign, Sub);
+        counting_binary!($name, Mul, mul, MulAssign, mul_assign, Mul);
+
+        impl<F: Float> Div for $name<F> {
+            type Output = Self;
+            #[inline]
+            fn div(self, o: Self) -> Self {
+                bump(Kind::Div);
+                Self(self.0 / o.0)
+            }
+        }
+
+        impl<F: Float> Neg for $name<F> {
+            type Output = Self;
+            #[inline]
+            fn neg(self) -> Self {
+                bump(Kind::Sign);
+                Self(-self.0)
+            }
+        }
+
+        impl<F: Float> PartialEq for $name<F> {
+            #[inline]
+            fn eq(&self, o: &Self) -> bool {
+                bump(Kind::Compare);
+                self.0.partial_cmp(&o.0) == Some(Ordering::Equal)
+            }
+        }
+
+        impl<F: Float> PartialOrd for $name<F> {
+            #[inline]
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                bump(Kind::Compare);
+                self.0.partial_cmp(&o.0)
+            }
+        }
+
+        impl<F: Float> Float for $name<F> {
+            const ZERO: Self = Self(F::ZERO);
+            const ONE: Self = Self(F::ONE);
+            #[inline]
+            fn from_f64(v: f64) -> Self {
+                bump(Kind::Convert);
+                Self(F::from_f64(v))
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                bump(Kind::Convert);
+                self.0.to_f64()
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                bump(Kind::Sqrt);
+                Self(self.0.sqrt())
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                bump(Kind::Sign);
+                Self(self.0.abs())
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                bump(Kind::Compare);
+                self.0.is_finite()
+            }
+            #[inline]
+            fn bits(self) -> u64 {
+                self.0.bits()
+            }
+            #[inline]
+            fn from_u32(v: u32) -> Self {
+                bump(Kind::Convert);
+                Self(F::from_u32(v))
+            }
+            #[inline]
+            fn trunc_u32(self) -> u32 {
+                bump(Kind::Convert);
+                self.0.trunc_u32()
+            }
+        }
+    };
+}
+
+macro_rules! counting_binary {
+    ($name:ident, $tr:ident, $f:ident, $atr:ident, $af:ident, $kind:ident) => {
+        impl<F: Float> $tr for $name<F> {
             type Output = Self;
             #[inline]
             fn $f(self, o: Self) -> Self {
@@ -136,7 +224,7 @@ macro_rules! binary {
                 Self($tr::$f(self.0, o.0))
             }
         }
-        impl<F: Float> $atr for Counted<F> {
+        impl<F: Float> $atr for $name<F> {
             #[inline]
             fn $af(&mut self, o: Self) {
                 bump(Kind::$kind);
@@ -145,87 +233,24 @@ macro_rules! binary {
         }
     };
 }
-binary!(Add, add, AddAssign, add_assign, Add);
-binary!(Sub, sub, SubAssign, sub_assign, Sub);
-binary!(Mul, mul, MulAssign, mul_assign, Mul);
 
-impl<F: Float> Div for Counted<F> {
-    type Output = Self;
-    #[inline]
-    fn div(self, o: Self) -> Self {
-        bump(Kind::Div);
-        Self(self.0 / o.0)
-    }
-}
+counting_float!(
+    /// A float that counts its operations (see the module's text), laid out as `F`: the step
+    /// takes `F`'s code path on this target (for f32 on x86_64, the SIMD blocks and padded
+    /// rays). Arithmetic is that of `F`, so the results are `F`'s bits.
+    Counted,
+    repr(transparent)
+);
 
-impl<F: Float> Neg for Counted<F> {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        bump(Kind::Sign);
-        Self(-self.0)
-    }
-}
-
-impl<F: Float> PartialEq for Counted<F> {
-    #[inline]
-    fn eq(&self, o: &Self) -> bool {
-        bump(Kind::Compare);
-        self.0.partial_cmp(&o.0) == Some(Ordering::Equal)
-    }
-}
-
-impl<F: Float> PartialOrd for Counted<F> {
-    #[inline]
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        bump(Kind::Compare);
-        self.0.partial_cmp(&o.0)
-    }
-}
-
-impl<F: Float> Float for Counted<F> {
-    const ZERO: Self = Self(F::ZERO);
-    const ONE: Self = Self(F::ONE);
-    #[inline]
-    fn from_f64(v: f64) -> Self {
-        bump(Kind::Convert);
-        Self(F::from_f64(v))
-    }
-    #[inline]
-    fn to_f64(self) -> f64 {
-        bump(Kind::Convert);
-        self.0.to_f64()
-    }
-    #[inline]
-    fn sqrt(self) -> Self {
-        bump(Kind::Sqrt);
-        Self(self.0.sqrt())
-    }
-    #[inline]
-    fn abs(self) -> Self {
-        bump(Kind::Sign);
-        Self(self.0.abs())
-    }
-    #[inline]
-    fn is_finite(self) -> bool {
-        bump(Kind::Compare);
-        self.0.is_finite()
-    }
-    #[inline]
-    fn bits(self) -> u64 {
-        self.0.bits()
-    }
-    #[inline]
-    fn from_u32(v: u32) -> Self {
-        bump(Kind::Convert);
-        Self(F::from_u32(v))
-    }
-    #[inline]
-    fn trunc_u32(self) -> u32 {
-        bump(Kind::Convert);
-        self.0.trunc_u32()
-    }
-}
+counting_float!(
+    /// The same, 8 bytes wide whatever `F`: for f32 the step then takes the code path of f64
+    /// (blocks of 8 elements, rays element by element, no padded elements), which is the
+    /// Cortex-M firmware's but for its velocity sums (6 elements a block on 32-bit Arm; the
+    /// blocks overlap at the window's end, so the counts differ by the few elements they
+    /// share). The bits are `F`'s as well: the step's paths give the same results.
+    Narrow,
+    repr(C, align(8))
+);
 
 /// The operations of `steps` steps of the [`crate::rolling`] scenario.
 #[derive(Clone, Copy, Debug)]
@@ -256,15 +281,16 @@ impl StepOps {
     }
 }
 
-/// Counts the operations of `steps` steps of the [`crate::rolling`] scenario in `F` (f32 or
-/// f64) at size (N, M), after its settling steps, which are not counted.
+/// Counts the operations of `steps` steps of the [`crate::rolling`] scenario at size (N, M) in
+/// `C`, a counting float ([`Counted<f32>`], [`Narrow<f32>`], [`Counted<f64>`]), after its
+/// settling steps, which are not counted.
 ///
 /// # Errors
 /// The scenario's setup ([`crate::rolling::Rolling::new`]).
-pub fn count_steps<F: Float, const N: usize, const M: usize>(
+pub fn count_steps<C: Float, const N: usize, const M: usize>(
     steps: u64,
 ) -> Result<StepOps, crate::rolling::SetupError> {
-    let mut r = crate::rolling::Rolling::<Counted<F>, N, M>::new()?;
+    let mut r = crate::rolling::Rolling::<C, N, M>::new()?;
     let mut ops = StepOps {
         steps,
         total: OpCounts::default(),

@@ -4,7 +4,7 @@
 
 use ringtire::float::Float;
 use ringtire::reduced::Output;
-use ringtire_benches::flops::{Counted, OpCounts, count_steps, counts};
+use ringtire_benches::flops::{Counted, Narrow, OpCounts, count_steps, counts};
 use ringtire_benches::rolling::Rolling;
 
 fn c(v: f64) -> Counted<f64> {
@@ -81,9 +81,9 @@ fn bits<T: Float>(o: &Output<T>) -> [u64; 7] {
     ]
 }
 
-fn same_bits<F: Float, const N: usize, const M: usize>() {
+fn same_bits<F: Float, C: Float, const N: usize, const M: usize>() {
     let mut plain = Rolling::<F, N, M>::new().unwrap();
-    let mut counted = Rolling::<Counted<F>, N, M>::new().unwrap();
+    let mut counted = Rolling::<C, N, M>::new().unwrap();
     for i in 0..500 {
         plain.advance();
         counted.advance();
@@ -96,16 +96,35 @@ fn same_bits<F: Float, const N: usize, const M: usize>() {
 
 #[test]
 fn the_counted_step_gives_the_plain_steps_bits() {
-    same_bits::<f32, 16, 64>();
-    same_bits::<f64, 16, 64>();
-    same_bits::<f32, 8, 16>();
+    same_bits::<f32, Counted<f32>, 16, 64>();
+    same_bits::<f64, Counted<f64>, 16, 64>();
+    same_bits::<f32, Counted<f32>, 8, 16>();
+}
+
+#[test]
+fn the_narrow_f32_path_gives_the_same_bits_and_counts_no_padding() {
+    // `Narrow<f32>` takes the step's Arm path on this host (blocks of 8, rays element by
+    // element); its bits are the f32 step's, as the firmware's are.
+    assert_eq!(core::mem::size_of::<Narrow<f32>>(), 8);
+    assert_eq!(core::mem::size_of::<Counted<f32>>(), 4);
+    same_bits::<f32, Narrow<f32>, 16, 64>();
+    same_bits::<f32, Narrow<f32>, 12, 24>();
+    // Without the padded elements' rays it does fewer operations than the x86_64 f32 path,
+    // and the same kinds as f64, whose path it is.
+    let wide = count_steps::<Counted<f32>, 16, 64>(200).unwrap();
+    let narrow = count_steps::<Narrow<f32>, 16, 64>(200).unwrap();
+    assert!(
+        narrow.flops_per_step() < wide.flops_per_step(),
+        "{narrow:?} {wide:?}"
+    );
+    assert_eq!(narrow.total.sqrt, wide.total.sqrt);
 }
 
 #[test]
 fn the_step_count_grows_with_the_size_and_is_steady_when_rolling() {
-    let small = count_steps::<f64, 8, 16>(200).unwrap();
-    let default = count_steps::<f64, 16, 64>(200).unwrap();
-    let large = count_steps::<f64, 32, 64>(200).unwrap();
+    let small = count_steps::<Counted<f64>, 8, 16>(200).unwrap();
+    let default = count_steps::<Counted<f64>, 16, 64>(200).unwrap();
+    let large = count_steps::<Counted<f64>, 32, 64>(200).unwrap();
     assert!(small.flops_per_step() < default.flops_per_step());
     assert!(default.flops_per_step() < large.flops_per_step());
     // Rolling steadily, the elements in contact change by about one, so no step's count is

@@ -1,11 +1,12 @@
 //! The measured floating-point operations of one step of the reduced model, rolling at 30 km/h
 //! under about 4450 N at 10 kHz (the benchmarks' scenario, [`ringtire_benches::rolling`]), at
-//! every supported size, f32 and f64, as a Markdown table:
+//! every supported size, in f32 (on this target's code path, and on the path the Cortex-M
+//! firmware takes) and f64, as a Markdown table:
 //! `cargo run --release -p ringtire-benches --bin step_flops [-- STEPS]` (default 2,000 steps
 //! counted after 3,000 settling steps).
 
 use ringtire::float::Float;
-use ringtire_benches::flops::{StepOps, count_steps};
+use ringtire_benches::flops::{Counted, Narrow, StepOps, count_steps};
 use ringtire_benches::rolling::SetupError;
 use std::process::ExitCode;
 
@@ -26,9 +27,10 @@ fn row<const N: usize, const M: usize>(steps: u64) -> Result<String, SetupError>
         ))
     }
     Ok(format!(
-        "| ({N}, {M}) | {} | {} |",
-        cells::<f32, N, M>(steps)?,
-        cells::<f64, N, M>(steps)?
+        "| ({N}, {M}) | {} | {} | {} |",
+        cells::<Counted<f32>, N, M>(steps)?,
+        cells::<Narrow<f32>, N, M>(steps)?,
+        cells::<Counted<f64>, N, M>(steps)?
     ))
 }
 
@@ -45,8 +47,10 @@ fn main() -> ExitCode {
         "FLOPs per step (mean, least-most), then add+sub / mul / div / sqrt / comparisons per step; \
          {steps} steps rolling at 30 km/h, 10 kHz\n"
     );
-    println!("| Size | f32 FLOPs | f32 by kind | f64 FLOPs | f64 by kind |");
-    println!("|---|---:|---:|---:|---:|");
+    println!(
+        "| Size | f32 FLOPs (x86_64) | by kind | f32 FLOPs (Arm path) | by kind | f64 FLOPs | by kind |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
     let rows = [
         row::<8, 16>,
         row::<12, 24>,
