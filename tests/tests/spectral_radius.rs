@@ -1,10 +1,12 @@
-//! The whole discrete system's spectral radius, standing in contact: the step linearised about
-//! a settled standing state by central differences (every mode, the torsion, each element's
-//! tread shear, its lagged load and its length term), and the eigenvalues of that Jacobian.
-//! The constructor checks stability mode by mode, with the contact's stiffest combination and
-//! the lagged coupling bounded apart; this computes the coupled system's transition matrix
-//! itself, independently of that check, at every size at the least rate the constructor
-//! accepts, and at 10 kHz.
+//! The whole discrete system's spectral radius in contact, standing and rolling: the step
+//! linearised by central differences (every mode, the torsion, each element's tread shear, its
+//! lagged load and its length term; rolling, also the elements' place and the free wheel's
+//! spin), and the eigenvalues of that Jacobian: about a settled standing state for one step,
+//! and, rolling, over the steps after which the elements come back to where they were. The
+//! constructor checks stability mode by mode, with the contact's stiffest combination and the
+//! lagged coupling bounded apart; this computes the coupled system's transition matrix itself,
+//! independently of that check, at every size at the least rate the constructor accepts, and
+//! at 10 kHz.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -378,4 +380,171 @@ fn the_linearisation_holds_the_loaded_vertical_mode() {
     for (a, b) in fine.band.iter().zip(&l.band) {
         assert!((a - b).abs() < 0.01, "{:?} {:?}", fine.band, l.band);
     }
+}
+
+/// Rolling: the variables of [`flatten`], and the two the rolling map also moves: the elements'
+/// place along the belt (`grid_offset`, the motion's phase) and the free wheel's spin.
+fn flatten_rolling<const N: usize, const M: usize>(s: &State<f64, N, M>) -> Vec<f64> {
+    let mut x = flatten(s);
+    x.push(s.grid_offset);
+    x.push(s.spin);
+    x
+}
+
+fn unflatten_rolling<const N: usize, const M: usize>(
+    base: &State<f64, N, M>,
+    x: &[f64],
+) -> State<f64, N, M> {
+    let n = x.len();
+    let mut s = unflatten(base, &x[..n - 2]);
+    s.grid_offset = x[n - 2];
+    s.spin = x[n - 1];
+    s
+}
+
+struct Rolling {
+    /// The steps of the map.
+    steps: usize,
+    /// How far the elements end from where they started, in spacings.
+    miss: f64,
+    /// The eigenvalue whose eigenvector is the phase's, and that eigenvector's share on it.
+    phase: f64,
+    phase_share: f64,
+    /// The largest modulus of the others.
+    rest: f64,
+}
+
+/// The rolling tire's map over the steps after which its elements come back nearest to where
+/// they were (a whole number of spacings on, within the first 200 steps), wheel free at `kmh`
+/// on a flat road, spindle 14.5 mm down, linearised by central differences. Rolling steadily
+/// the motion repeats over those steps, but for the elements' phase, which drifts; the phase's
+/// own multiplier is a clock's, not the belt's (a shifted phase is another steady motion).
+fn rolling_multipliers<const N: usize, const M: usize>(
+    p: &TireParams,
+    r0: f64,
+    rate: f64,
+    kmh: f64,
+) -> Rolling {
+    let c = Coefficients::<f64, N, M>::new(p, rate).unwrap();
+    let v = kmh / 3.6;
+    let input = |spin| Input {
+        spindle_position: [0.0, r0 - 0.0145],
+        spindle_velocity: [v, 0.0],
+        spin,
+        friction: 1.0,
+        road: &FlatRoad,
+    };
+    let free = input(Spin::Torque(0.0));
+    let mut s = State::<f64, N, M>::rest();
+    step(&c, &mut s, &input(Spin::Speed(v / 0.371)));
+    for _ in 0..(2.0 * rate) as usize {
+        step(&c, &mut s, &free);
+    }
+    let mut t = s;
+    let (mut k, mut miss) = (0, f64::INFINITY);
+    for i in 1..=200 {
+        step(&c, &mut t, &free);
+        let d = (t.grid_offset - s.grid_offset).abs();
+        let d = d.min(1.0 - d);
+        if d < miss {
+            (k, miss) = (i, d);
+        }
+    }
+    let x0 = flatten_rolling(&s);
+    let mut h = scales::<N, M>();
+    h.push(1e-9);
+    h.push(1e-6);
+    let n = x0.len();
+    let run = |x: &[f64]| {
+        let mut s = unflatten_rolling(&s, x);
+        for _ in 0..k {
+            step(&c, &mut s, &free);
+        }
+        s
+    };
+    let end = run(&x0);
+    let mut jac = DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        let (mut plus, mut minus) = (x0.clone(), x0.clone());
+        plus[i] += h[i];
+        minus[i] -= h[i];
+        let (sp, sm) = (run(&plus), run(&minus));
+        for e in [&sp, &sm] {
+            // The same relabellings as the unperturbed run.
+            assert!((e.grid_offset - end.grid_offset).abs() < 1e-3);
+        }
+        let (fp, fm) = (flatten_rolling(&sp), flatten_rolling(&sm));
+        for r in 0..n {
+            jac[(r, i)] = (fp[r] - fm[r]) / (2.0 * h[r]);
+        }
+    }
+    let eig = Schur::try_new(balanced(jac.clone()), 1e-13, 1_000_000)
+        .expect("Schur decomposition converges")
+        .complex_eigenvalues();
+    // The eigenvalue of largest modulus, its eigenvector by inverse iteration, and its share
+    // on the phase (the scaled variables, as `jac` is scaled).
+    let top = eig
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap();
+    let shifted = jac.map(nalgebra::Complex::from)
+        - DMatrix::<nalgebra::Complex<f64>>::identity(n, n) * (top * (1.0 + 1e-9));
+    let lu = shifted.lu();
+    let mut vec = nalgebra::DVector::from_element(n, nalgebra::Complex::from(1.0));
+    for _ in 0..8 {
+        vec = lu.solve(&vec).unwrap();
+        let norm = vec.norm();
+        vec /= nalgebra::Complex::from(norm);
+    }
+    let phase_share = vec[n - 2].norm();
+    let rest = eig
+        .iter()
+        .filter(|e| (**e - top).norm() > 1e-9)
+        .map(|e| e.norm())
+        .fold(0.0, f64::max);
+    let r = Rolling {
+        steps: k,
+        miss,
+        phase: top.norm(),
+        phase_share,
+        rest,
+    };
+    println!(
+        "({N}, {M}) at {rate} Hz rolling at {kmh} km/h: over {k} steps (elements {miss:.1e} of a \
+         spacing from where they were): the largest multiplier {:.4}, {:.4} of its eigenvector the \
+         phase; the rest within 1 - {:.2e}",
+        r.phase,
+        r.phase_share,
+        1.0 - r.rest
+    );
+    r
+}
+
+fn check_rolling<const N: usize, const M: usize>(p: &TireParams, r0: f64) {
+    let least = least_rate::<N, M>(p).unwrap();
+    for rate in [least, 10_000.0_f64.max(least)] {
+        for kmh in [30.0, 150.0] {
+            let r = rolling_multipliers::<N, M>(p, r0, rate, kmh);
+            let at = format!("({N}, {M}) at {rate} Hz, {kmh} km/h");
+            assert!(r.steps > 0 && r.miss < 0.05, "{at}: {} {}", r.steps, r.miss);
+            assert!(r.rest < 1.0, "{at}: {}", r.rest);
+            if r.phase >= 1.0 {
+                assert!(r.phase_share > 0.99, "{at}: {} {}", r.phase, r.phase_share);
+            }
+        }
+    }
+}
+
+/// Rolling free at 30 and 150 km/h, at every size at its least accepted rate and at 10 kHz:
+/// every multiplier lies inside the unit circle but, where it does not, the phase's.
+#[test]
+fn rolling_multipliers_lie_inside_the_unit_circle() {
+    let (p, r0) = params();
+    check_rolling::<8, 16>(&p, r0);
+    check_rolling::<12, 24>(&p, r0);
+    check_rolling::<16, 32>(&p, r0);
+    check_rolling::<16, 64>(&p, r0);
+    check_rolling::<24, 48>(&p, r0);
+    check_rolling::<32, 64>(&p, r0);
 }
