@@ -53,6 +53,9 @@ pub enum Command {
     Compare(CompareArgs),
     /// Worst-case step time of the reduced model on 2 cores, as a HIL rig runs it.
     Wcet(WcetArgs),
+    /// The reduced model's whole discrete system linearised, standing and rolling: its
+    /// eigenvalues and spectral radius at a size and rate.
+    Stability(StabilityArgs),
     /// The firmware's QEMU replay: export the cleat scenario's input frames, check its outputs.
     Replay(crate::commands::replay::ReplayArgs),
     /// The validation report: every stage on the bundled tire, figures, CSV, checks table.
@@ -129,6 +132,42 @@ pub struct WcetArgs {
     /// Write the step-time percentile plot (from the HDR histograms) to FILE (SVG).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+}
+
+/// `ringtire stability`.
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// Tire file (default: the bundled P235/75R17), or bundled:NAME.
+    #[arg(long, value_name = "FILE")]
+    pub tire: Option<String>,
+    /// Step rate [Hz] (default: the least rate the constructor accepts for this tire and size).
+    #[arg(long, value_name = "HZ")]
+    pub rate_hz: Option<f64>,
+    /// Ring modes N of the reduced model (a supported size with --elements).
+    #[arg(long, value_name = "N", default_value_t = ringtire::reduced::DEFAULT_N)]
+    pub modes: usize,
+    /// Contact elements M of the reduced model.
+    #[arg(long, value_name = "M", default_value_t = ringtire::reduced::DEFAULT_M)]
+    pub elements: usize,
+    /// Spindle below the unloaded radius [m], standing and rolling, comma-separated.
+    #[arg(
+        long,
+        value_name = "D,...",
+        value_delimiter = ',',
+        default_value = "0.0145,0.028"
+    )]
+    pub deflection: Vec<String>,
+    /// Rolling speeds [km/h], comma-separated; the rolling map is taken at the first deflection.
+    #[arg(
+        long,
+        value_name = "KMH,...",
+        value_delimiter = ',',
+        default_value = "30,150"
+    )]
+    pub speeds_kmh: Vec<f64>,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `ringtire compare`.

@@ -15,6 +15,7 @@ pub mod plot;
 pub mod reduced_host;
 pub mod rigs;
 pub mod signal;
+pub mod stability;
 pub mod tire_file;
 pub mod units;
 pub mod wcet;

@@ -192,16 +192,28 @@ fn coefficient_error<const N: usize, const M: usize>(
     }
 }
 
-fn make<const N: usize, const M: usize>(
+/// The reduced model's f64 coefficients at size (N, M), with the constructor's error for a user
+/// (the least rate this tire and size take, where the rate is the trouble).
+///
+/// # Errors
+/// The constructor's refusal, as [`Error::Model`].
+pub fn coefficients<const N: usize, const M: usize>(
     p: &TireParams,
     rate_hz: f64,
-) -> Result<Box<dyn ReducedModel>> {
-    let dynamic = Coefficients::<f64, N, M>::new(p, rate_hz).map_err(|e| {
+) -> Result<Coefficients<f64, N, M>> {
+    Coefficients::<f64, N, M>::new(p, rate_hz).map_err(|e| {
         Error::Model(format!(
             "reduced model: {}",
             coefficient_error::<N, M>(p, &e)
         ))
-    })?;
+    })
+}
+
+fn make<const N: usize, const M: usize>(
+    p: &TireParams,
+    rate_hz: f64,
+) -> Result<Box<dyn ReducedModel>> {
+    let dynamic = coefficients::<N, M>(p, rate_hz)?;
     // At the lowest rates the step may not take the settling damping explicitly: then half of
     // it, a quarter, and at last the dynamic coefficients themselves.
     let settle = [1.0, 0.5, 0.25]

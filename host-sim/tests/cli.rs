@@ -704,3 +704,73 @@ fn replay_export_and_check_errors_are_clear() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn stability_reports_the_linearised_system_and_refuses_bad_options() {
+    let o = ringtire(&[
+        "stability",
+        "--modes",
+        "8",
+        "--elements",
+        "16",
+        "--speeds-kmh",
+        "30",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(
+        (v["modes"].as_u64(), v["elements"].as_u64()),
+        (Some(8), Some(16))
+    );
+    // The least rate the constructor takes, as `export` reports it.
+    assert_eq!(v["least_rate"], true);
+    assert_eq!(v["rate_hz"].as_f64(), Some(1810.0));
+    assert_eq!(v["stable"], true);
+    let standing = v["standing"].as_array().expect("standing");
+    // Two depths, with the tire's friction and without.
+    assert_eq!(standing.len(), 4);
+    for s in standing {
+        assert!(s["radius_rest"].as_f64().is_some_and(|r| r < 1.0), "{s}");
+        let neutral = s["neutral"].as_u64();
+        if s["friction"].as_f64() == Some(0.0) {
+            assert_eq!(neutral, Some(0), "{s}");
+        } else {
+            assert_eq!(neutral, s["elements_in_contact"].as_u64(), "{s}");
+        }
+    }
+    let rolling = v["rolling"].as_array().expect("rolling");
+    assert_eq!(rolling.len(), 1);
+    assert!(rolling[0]["rest"].as_f64().is_some_and(|r| r < 1.0));
+    assert!(
+        stderr(&o).contains("standing 14.5 mm deep"),
+        "{}",
+        stderr(&o)
+    );
+
+    fails_with(
+        &ringtire(&["stability", "--deflection", "0"]),
+        &["--deflection"],
+    );
+    fails_with(
+        &ringtire(&["stability", "--deflection", "1 m"]),
+        &["--deflection", "176.1 mm"],
+    );
+    fails_with(
+        &ringtire(&["stability", "--speeds-kmh=-5"]),
+        &["--speeds-kmh"],
+    );
+    fails_with(
+        &ringtire(&["stability", "--rate-hz", "100"]),
+        &["--rate-hz"],
+    );
+    fails_with(
+        &ringtire(&["stability", "--modes", "7", "--elements", "16"]),
+        &["--modes/--elements"],
+    );
+    // Below the least rate the constructor's refusal, with the rate it takes.
+    fails_with(
+        &ringtire(&["stability", "--rate-hz", "1000"]),
+        &["unstable", "accepted from 2780 Hz"],
+    );
+}

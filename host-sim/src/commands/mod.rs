@@ -31,6 +31,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         Command::Export(a) => export::run(a),
         Command::Compare(a) => crate::rigs::compare::run(a),
         Command::Wcet(a) => crate::wcet::run(a),
+        Command::Stability(a) => crate::stability::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Demo(a) => crate::demo::run(a),
     }
