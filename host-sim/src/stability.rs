@@ -33,40 +33,48 @@ use nalgebra::{Complex, DMatrix, DVector};
 use ringtire::reduced::TireParams;
 use ringtire::reduced::{Coefficients, Flags, FlatRoad, Input, Output, Spin, State};
 
-/// The state's real variables (see the module's text), in a fixed order.
-fn flatten<const N: usize, const M: usize>(s: &State<f64, N, M>, rolling: bool) -> Vec<f64> {
-    let mut x = Vec::with_capacity(4 * N + 4 + 3 * M);
-    for f in [&s.a, &s.b, &s.va, &s.vb] {
-        x.extend_from_slice(f);
-    }
-    x.push(s.theta);
-    x.push(s.theta_rate);
-    for f in [&s.shear, &s.load, &s.length_term] {
-        x.extend_from_slice(f);
-    }
+/// The state's real variables (see the module's text), in a fixed order, each with the step by
+/// which it is perturbed: about a millionth of its size here (m for positions, m/s for rates, N
+/// for loads, rad/s for the spin). [`flatten`], [`unflatten`] and [`steps_of`] all read this
+/// one list.
+fn variables<const N: usize, const M: usize>(
+    s: &mut State<f64, N, M>,
+    rolling: bool,
+) -> Vec<(&mut [f64], f64)> {
+    let mut v: Vec<(&mut [f64], f64)> = vec![
+        (&mut s.a, 1e-9),
+        (&mut s.b, 1e-9),
+        (&mut s.va, 1e-6),
+        (&mut s.vb, 1e-6),
+        (core::slice::from_mut(&mut s.theta), 1e-9),
+        (core::slice::from_mut(&mut s.theta_rate), 1e-6),
+        (&mut s.shear, 1e-9),
+        (&mut s.load, 1e-4),
+        (&mut s.length_term, 1e-9),
+    ];
     if rolling {
-        x.push(s.grid_offset);
-        x.push(s.spin);
+        v.push((core::slice::from_mut(&mut s.grid_offset), 1e-9));
+        v.push((core::slice::from_mut(&mut s.spin), 1e-6));
     }
-    x
+    v
 }
 
-/// The perturbation of each variable of [`flatten`]: about a millionth of its size here (m for
-/// positions, m/s for rates, N for loads, rad/s for the spin).
+/// The state's variables ([`variables`]) as one vector.
+fn flatten<const N: usize, const M: usize>(s: &State<f64, N, M>, rolling: bool) -> Vec<f64> {
+    let mut s = *s;
+    variables(&mut s, rolling)
+        .into_iter()
+        .flat_map(|(f, _)| f.to_vec())
+        .collect()
+}
+
+/// The perturbation of each variable of [`flatten`], `scale` times [`variables`]' steps.
 fn steps_of<const N: usize, const M: usize>(rolling: bool, scale: f64) -> Vec<f64> {
-    let mut h = Vec::new();
-    h.extend(std::iter::repeat_n(1e-9, 2 * N));
-    h.extend(std::iter::repeat_n(1e-6, 2 * N));
-    h.push(1e-9);
-    h.push(1e-6);
-    h.extend(std::iter::repeat_n(1e-9, M));
-    h.extend(std::iter::repeat_n(1e-4, M));
-    h.extend(std::iter::repeat_n(1e-9, M));
-    if rolling {
-        h.push(1e-9);
-        h.push(1e-6);
-    }
-    h.iter().map(|h| h * scale).collect()
+    let mut s = State::<f64, N, M>::rest();
+    variables(&mut s, rolling)
+        .into_iter()
+        .flat_map(|(f, h)| std::iter::repeat_n(h * scale, f.len()))
+        .collect()
 }
 
 /// `base` with the variables of [`flatten`] set from `x` (of the same length).
@@ -76,27 +84,11 @@ fn unflatten<const N: usize, const M: usize>(
     rolling: bool,
 ) -> State<f64, N, M> {
     let mut s = *base;
-    let mut i = 0;
-    let mut take = |dst: &mut [f64]| {
-        for (d, v) in dst.iter_mut().zip(x.get(i..).unwrap_or(&[])) {
-            *d = *v;
+    let mut values = x.iter().copied();
+    for (f, _) in variables(&mut s, rolling) {
+        for (d, v) in f.iter_mut().zip(&mut values) {
+            *d = v;
         }
-        i += dst.len();
-    };
-    take(&mut s.a);
-    take(&mut s.b);
-    take(&mut s.va);
-    take(&mut s.vb);
-    let mut pair = [s.theta, s.theta_rate];
-    take(&mut pair);
-    [s.theta, s.theta_rate] = pair;
-    take(&mut s.shear);
-    take(&mut s.load);
-    take(&mut s.length_term);
-    if rolling {
-        let mut pair = [s.grid_offset, s.spin];
-        take(&mut pair);
-        [s.grid_offset, s.spin] = pair;
     }
     s
 }
