@@ -20,7 +20,10 @@
 //!   is taken over the steps after which they come back nearest to where they were, a whole
 //!   number of spacings on. The steady motion repeats over those steps but for the elements'
 //!   place, which drifts against its ripple: that direction's multiplier is a clock's, and is
-//!   reported apart (identified by its eigenvector).
+//!   reported apart (identified by its eigenvector). That it does not grow the belt's motion
+//!   is checked without linearising ([`shifted_place`]): a copy with the place shifted by a
+//!   thousandth of a spacing, run beside the unshifted state for 10 s, must keep its forces
+//!   within the unshifted run's ripple.
 
 use crate::cli::StabilityArgs;
 use crate::error::{Error, Result};
@@ -339,6 +342,34 @@ pub fn standing<const N: usize, const M: usize>(
     Ok(l)
 }
 
+/// The input of the free wheel rolling at `kmh` on a flat road of friction `friction`, the
+/// spindle `deflection` m below `r0`, and the state after 2 s of it from a start at the
+/// rolling spin, with the last step's output.
+fn settled_rolling<const N: usize, const M: usize>(
+    c: &Coefficients<f64, N, M>,
+    r0: f64,
+    deflection: f64,
+    friction: f64,
+    kmh: f64,
+) -> (State<f64, N, M>, Output<f64>, Input<'static, f64, FlatRoad>) {
+    let v = kmh / 3.6;
+    let input = |spin| Input {
+        spindle_position: [0.0, r0 - deflection],
+        spindle_velocity: [v, 0.0],
+        spin,
+        friction,
+        road: &FlatRoad,
+    };
+    let free = input(Spin::Torque(0.0));
+    let mut s = State::<f64, N, M>::rest();
+    let mut o = ringtire::reduced::step(c, &mut s, &input(Spin::Speed(v / (r0 - deflection))));
+    let rate = 1.0 / c.dt();
+    for _ in 0..(2.0 * rate) as usize {
+        o = ringtire::reduced::step(c, &mut s, &free);
+    }
+    (s, o, free)
+}
+
 /// The rolling tire's multipliers.
 #[derive(Clone, Debug)]
 pub struct Rolling {
@@ -371,21 +402,7 @@ pub fn rolling<const N: usize, const M: usize>(
     friction: f64,
     kmh: f64,
 ) -> Result<Rolling> {
-    let rate = 1.0 / c.dt();
-    let v = kmh / 3.6;
-    let input = |spin| Input {
-        spindle_position: [0.0, r0 - deflection],
-        spindle_velocity: [v, 0.0],
-        spin,
-        friction,
-        road: &FlatRoad,
-    };
-    let free = input(Spin::Torque(0.0));
-    let mut s = State::<f64, N, M>::rest();
-    let mut o = ringtire::reduced::step(c, &mut s, &input(Spin::Speed(v / (r0 - deflection))));
-    for _ in 0..(2.0 * rate) as usize {
-        o = ringtire::reduced::step(c, &mut s, &free);
-    }
+    let (s, o, free) = settled_rolling(c, r0, deflection, friction, kmh);
     let mut t = s;
     let (mut k, mut miss) = (0, f64::INFINITY);
     for i in 1..=200 {
@@ -453,6 +470,109 @@ pub fn rolling<const N: usize, const M: usize>(
     })
 }
 
+/// The shift of the elements' place that `ringtire stability` gives [`shifted_place`], in
+/// element spacings.
+pub const PLACE_SHIFT: f64 = 1e-3;
+/// How long [`shifted_place`] follows the two runs, s, and the span at its end over which it
+/// compares their forces, s.
+pub const SHIFT_RUN_S: f64 = 10.0;
+/// See [`SHIFT_RUN_S`].
+pub const SHIFT_COMPARED_S: f64 = 8.0;
+
+/// Two runs of the same steady rolling, one with the elements' place shifted
+/// (see [`shifted_place`]). Forces in N, places in element spacings.
+#[derive(Clone, Debug)]
+pub struct ShiftedPlace {
+    /// The unshifted run's least and largest Fz over the compared span.
+    pub fz_range: [f64; 2],
+    /// The same for Fx.
+    pub fx_range: [f64; 2],
+    /// The shifted run's least and largest Fz over the compared span.
+    pub fz_range_shifted: [f64; 2],
+    /// The same for Fx.
+    pub fx_range_shifted: [f64; 2],
+    /// The largest difference between the two runs' Fz, and Fx, over the compared span.
+    pub largest_difference: [f64; 2],
+    /// The largest difference between the two runs' places, over the whole run.
+    pub largest_place_difference: f64,
+    /// The steps, over the whole of both runs, flagged `STATE_RESET` or `BAD_INPUT`.
+    pub flagged_steps: usize,
+}
+
+impl ShiftedPlace {
+    /// Whether the shifted run stays within the unshifted run's ripple: its Fz and Fx over the
+    /// compared span within the other's range, widened at each end by a tenth of that range and
+    /// 1 N, and no step flagged. A multiplier above 1 that grew the belt's motion would carry
+    /// it out of that range; the phase of a ripple that only wanders does not.
+    #[must_use]
+    pub fn within_ripple(&self) -> bool {
+        let inside = |r: [f64; 2], s: [f64; 2]| {
+            let margin = 0.1 * (r[1] - r[0]) + 1.0;
+            s[0] >= r[0] - margin && s[1] <= r[1] + margin
+        };
+        self.flagged_steps == 0
+            && inside(self.fz_range, self.fz_range_shifted)
+            && inside(self.fx_range, self.fx_range_shifted)
+    }
+}
+
+/// The rolling multiplier of the elements' place, checked without linearising: settles as
+/// [`rolling`] does, then runs that state and a copy with the elements' place shifted by
+/// `shift` spacings (`0 < |shift| < 0.5`; taken the other way where it would pass a whole
+/// spacing) side by side for [`SHIFT_RUN_S`], and compares their forces over
+/// the last [`SHIFT_COMPARED_S`]. Steps flagged `STATE_RESET` or `BAD_INPUT` are counted.
+#[must_use]
+pub fn shifted_place<const N: usize, const M: usize>(
+    c: &Coefficients<f64, N, M>,
+    r0: f64,
+    deflection: f64,
+    friction: f64,
+    kmh: f64,
+    shift: f64,
+) -> ShiftedPlace {
+    let rate = 1.0 / c.dt();
+    let (mut s, _, free) = settled_rolling(c, r0, deflection, friction, kmh);
+    let mut t = s;
+    let shifted = s.grid_offset + shift;
+    t.grid_offset = if (0.0..1.0).contains(&shifted) {
+        shifted
+    } else {
+        s.grid_offset - shift
+    };
+    let steps = (SHIFT_RUN_S * rate) as usize;
+    let compared_from = steps - (SHIFT_COMPARED_S * rate) as usize;
+    let widen = |r: &mut [f64; 2], x: f64| *r = [r[0].min(x), r[1].max(x)];
+    let empty = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut d = ShiftedPlace {
+        fz_range: empty,
+        fx_range: empty,
+        fz_range_shifted: empty,
+        fx_range_shifted: empty,
+        largest_difference: [0.0; 2],
+        largest_place_difference: 0.0,
+        flagged_steps: 0,
+    };
+    let bad = |o: &Output<f64>| o.flags.has(Flags::STATE_RESET) || o.flags.has(Flags::BAD_INPUT);
+    for i in 0..steps {
+        let a = ringtire::reduced::step(c, &mut s, &free);
+        let b = ringtire::reduced::step(c, &mut t, &free);
+        d.flagged_steps += usize::from(bad(&a)) + usize::from(bad(&b));
+        // The places are taken modulo a spacing (the elements are relabelled); the runs stay
+        // far closer than half a spacing apart.
+        let place = (t.grid_offset - s.grid_offset + 0.5).rem_euclid(1.0) - 0.5;
+        d.largest_place_difference = d.largest_place_difference.max(place.abs());
+        if i >= compared_from {
+            widen(&mut d.fz_range, a.fz);
+            widen(&mut d.fx_range, a.fx);
+            widen(&mut d.fz_range_shifted, b.fz);
+            widen(&mut d.fx_range_shifted, b.fx);
+            d.largest_difference[0] = d.largest_difference[0].max((a.fz - b.fz).abs());
+            d.largest_difference[1] = d.largest_difference[1].max((a.fx - b.fx).abs());
+        }
+    }
+    d
+}
+
 /// What `run` needs of the tire besides its reduced-model parameters.
 struct Setup {
     p: TireParams,
@@ -467,7 +587,8 @@ struct Setup {
 /// # Errors
 /// Bad options, the tire file, the constructor's refusal, a linearisation that cannot be made;
 /// [`Error::Rejected`] (after the report) where an eigenvalue other than the neutral ones lies
-/// on or outside the unit circle.
+/// on or outside the unit circle, or a run with the elements' place shifted leaves the
+/// unshifted run's ripple ([`shifted_place`]).
 pub fn run(args: &StabilityArgs) -> Result<()> {
     let out = Out { json: args.json };
     if let Some(r) = args.rate_hz
@@ -595,6 +716,31 @@ fn report<const N: usize, const M: usize>(
         if r.rest >= 1.0 || (r.largest >= 1.0 && r.largest_phase_share < 0.99) {
             unstable.push(format!("rolling at {kmh} km/h"));
         }
+        let sp = shifted_place(&c, t.r0, d, t.friction, kmh, PLACE_SHIFT);
+        out.human(&format!(
+            "    the same with the elements' place shifted by {PLACE_SHIFT:e} spacings, {SHIFT_RUN_S} s on: Fz {:.1} to {:.1} N and Fx {:.1} to {:.1} N over the last {SHIFT_COMPARED_S} s (unshifted: {:.1} to {:.1} and {:.1} to {:.1}), at most {:.2} / {:.2} N apart, places at most {:.1e} spacings apart; {}",
+            sp.fz_range_shifted[0],
+            sp.fz_range_shifted[1],
+            sp.fx_range_shifted[0],
+            sp.fx_range_shifted[1],
+            sp.fz_range[0],
+            sp.fz_range[1],
+            sp.fx_range[0],
+            sp.fx_range[1],
+            sp.largest_difference[0],
+            sp.largest_difference[1],
+            sp.largest_place_difference,
+            if sp.within_ripple() {
+                "within the ripple"
+            } else {
+                "NOT within the ripple"
+            }
+        ));
+        if !sp.within_ripple() {
+            unstable.push(format!(
+                "rolling at {kmh} km/h, the shifted place leaves the ripple"
+            ));
+        }
         rolling_json.push(serde_json::json!({
             "speed_kmh": kmh,
             "deflection_m": d,
@@ -604,6 +750,19 @@ fn report<const N: usize, const M: usize>(
             "largest": r.largest,
             "largest_phase_share": r.largest_phase_share,
             "rest": r.rest,
+            "shifted_place": {
+                "shift_spacings": PLACE_SHIFT,
+                "run_s": SHIFT_RUN_S,
+                "compared_s": SHIFT_COMPARED_S,
+                "fz_range_n": sp.fz_range,
+                "fx_range_n": sp.fx_range,
+                "fz_range_shifted_n": sp.fz_range_shifted,
+                "fx_range_shifted_n": sp.fx_range_shifted,
+                "largest_difference_fz_fx_n": sp.largest_difference,
+                "largest_place_difference_spacings": sp.largest_place_difference,
+                "flagged_steps": sp.flagged_steps,
+                "within_ripple": sp.within_ripple(),
+            },
         }));
     }
     out.json(&serde_json::json!({
@@ -620,7 +779,7 @@ fn report<const N: usize, const M: usize>(
         Ok(())
     } else {
         Err(Error::Rejected(format!(
-            "stability: an eigenvalue lies on or outside the unit circle: {}",
+            "stability: an eigenvalue lies on or outside the unit circle, or a shifted place leaves the ripple: {}",
             unstable.join("; ")
         )))
     }

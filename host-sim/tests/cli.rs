@@ -742,6 +742,15 @@ fn stability_reports_the_linearised_system_and_refuses_bad_options() {
     let rolling = v["rolling"].as_array().expect("rolling");
     assert_eq!(rolling.len(), 1);
     assert!(rolling[0]["rest"].as_f64().is_some_and(|r| r < 1.0));
+    let shifted = &rolling[0]["shifted_place"];
+    assert_eq!(shifted["within_ripple"], true, "{shifted}");
+    assert_eq!(shifted["flagged_steps"].as_u64(), Some(0), "{shifted}");
+    assert!(
+        shifted["largest_place_difference_spacings"]
+            .as_f64()
+            .is_some_and(|d| d > 0.0 && d < 0.05),
+        "{shifted}"
+    );
     assert!(
         stderr(&o).contains("standing 14.5 mm deep"),
         "{}",

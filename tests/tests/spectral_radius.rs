@@ -13,7 +13,7 @@
 
 use ringtire::reduced::{Coefficients, TireParams};
 use ringtire_host_sim::reduced_host::{least_rate, params_from_tire};
-use ringtire_host_sim::stability::{rolling, standing};
+use ringtire_host_sim::stability::{PLACE_SHIFT, rolling, shifted_place, standing};
 use ringtire_host_sim::tire_file::TireFile;
 
 fn params() -> (TireParams, f64) {
@@ -170,4 +170,54 @@ fn rolling_multipliers_lie_inside_the_unit_circle() {
     check_rolling::<16, 64>(&p, r0);
     check_rolling::<24, 48>(&p, r0);
     check_rolling::<32, 64>(&p, r0);
+}
+
+fn check_shifted_place<const N: usize, const M: usize>(p: &TireParams, r0: f64, shift: f64) {
+    for rate in rates::<N, M>(p) {
+        let c = Coefficients::<f64, N, M>::new(p, rate).unwrap();
+        for kmh in [30.0, 150.0] {
+            let d = shifted_place(&c, r0, 0.0145, 1.0, kmh, shift);
+            println!(
+                "({N}, {M}) at {rate} Hz rolling at {kmh} km/h, place shifted by {shift:e} spacings: \
+                 Fz {:.1}..{:.1} N against {:.1}..{:.1} N, Fx {:.1}..{:.1} N against {:.1}..{:.1} N, \
+                 at most {:.2} / {:.2} N apart; places at most {:.2e} spacings apart",
+                d.fz_range_shifted[0],
+                d.fz_range_shifted[1],
+                d.fz_range[0],
+                d.fz_range[1],
+                d.fx_range_shifted[0],
+                d.fx_range_shifted[1],
+                d.fx_range[0],
+                d.fx_range[1],
+                d.largest_difference[0],
+                d.largest_difference[1],
+                d.largest_place_difference
+            );
+            let at = format!("({N}, {M}) at {rate} Hz, {kmh} km/h, shift {shift}");
+            assert!(d.within_ripple(), "{at}: {d:?}");
+            // The places wander apart but stay together: a clock that ran away would leave
+            // them a whole spacing apart within the 10 s.
+            assert!(d.largest_place_difference < 0.05, "{at}: {d:?}");
+            assert!(d.largest_place_difference >= 0.5 * shift, "{at}: {d:?}");
+        }
+    }
+}
+
+/// The rolling multiplier above 1 is the phase's, checked without linearising: a copy of the
+/// steady rolling with the elements' place shifted by a thousandth of a spacing, run beside it
+/// for 10 s at every size, at its least accepted rate and at 10 kHz, at 30 and 150 km/h, keeps
+/// its forces within the unshifted run's ripple over the last 8 s, and the two places stay
+/// within 0.05 spacings. The same with a shift of a millionth at the default size, where at
+/// 150 km/h the places drift about a thousand times further apart than they started and the ripples
+/// phases part, but not their extent (950 and 2,700 times at 10 kHz and at the least rate).
+#[test]
+fn a_shifted_place_stays_within_the_ripple() {
+    let (p, r0) = params();
+    check_shifted_place::<8, 16>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<12, 24>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<16, 32>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<16, 64>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<24, 48>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<32, 64>(&p, r0, PLACE_SHIFT);
+    check_shifted_place::<16, 64>(&p, r0, 1e-6);
 }
