@@ -17,6 +17,22 @@
 //! `n >= 0`; a rolling tire admits non-integer wave numbers. When the radicand is negative the
 //! ring has passed a critical speed, and the result is [`DispersionError::PastCriticalSpeed`],
 //! never NaN. The centrifugal tension is not included (as in the paper).
+//!
+//! [`fixed_frame_centrifugal`] gives the same ring carrying its centrifugal hoop tension
+//! `m'·(ΩR)²` (`m'` the belt's mass per length), as a physical rotating belt does. Its kinetic
+//! energy in the body frame, `½m'R∫|ṙ + Ω×r|²dθ` with `r = (R + w)e_r + v·e_θ`, holds
+//! `½m'RΩ²∫(2Rw + w² + v²)dθ`, and the inextensible ring keeps its length to second order,
+//! `w + v' = −(w' − v)²/(2R)`, so `∫w dθ = −∫(w' − v)²dθ/(2R)`. For the mode `w = cos nθ`,
+//! `v = −sin(nθ)/n` that adds `Ω²(n² − 1)²/(n² + 1)` per unit modal mass to the stiffness of
+//! Eq. 2 (whose radicand is that of a body-frame stiffness `ŵ_n² − Ω²`), which cancels Eq. 8's
+//! centripetal term in the fixed frame:
+//!
+//! ```text
+//! ω_I = -Ωn(n²-1)/(n²+1) ± sqrt(ŵ_n² + n²(n²-1)²Ω²/(n²+1)²)
+//! ```
+//!
+//! The radicand never vanishes: the tension grows with the speed as the wave speed does, so
+//! there is no critical speed. At `n = 1` both forms agree.
 
 use crate::ring::Ring;
 
@@ -72,14 +88,20 @@ impl core::fmt::Display for DispersionError {
     }
 }
 
-/// The square root of the common radicand of Eq. 2 and Eq. 8, and the `(n²+1)` helpers.
-fn root(ring: &Ring, n: f64, spin: f64) -> Result<f64, DispersionError> {
+/// A finite wave number `n >= 0` and a finite spin, or the error naming the bad one.
+fn check_inputs(n: f64, spin: f64) -> Result<(), DispersionError> {
     if !(n.is_finite() && n >= 0.0) {
         return Err(DispersionError::BadWaveNumber(n));
     }
     if !spin.is_finite() {
         return Err(DispersionError::BadSpin(spin));
     }
+    Ok(())
+}
+
+/// The square root of the common radicand of Eq. 2 and Eq. 8, and the `(n²+1)` helpers.
+fn root(ring: &Ring, n: f64, spin: f64) -> Result<f64, DispersionError> {
+    check_inputs(n, spin)?;
     let n2 = n * n;
     let g = (n2 - 1.0) / (n2 + 1.0);
     let w2 = ring.omega_hat_sq(n);
@@ -140,6 +162,35 @@ pub fn fixed_frame(ring: &Ring, n: f64, spin: f64) -> Result<Branches, Dispersio
     })
 }
 
+/// Fixed-frame frequencies of the ring carrying its centrifugal hoop tension (module docs),
+/// rad/s: `plus` takes `+sqrt`.
+///
+/// # Errors
+/// [`DispersionError::BadWaveNumber`], [`DispersionError::BadSpin`]; and
+/// [`DispersionError::PastCriticalSpeed`] only where `ŵ_n² < 0` makes the radicand negative.
+pub fn fixed_frame_centrifugal(
+    ring: &Ring,
+    n: f64,
+    spin: f64,
+) -> Result<Branches, DispersionError> {
+    check_inputs(n, spin)?;
+    let n2 = n * n;
+    let shift = -spin * n * (n2 - 1.0) / (n2 + 1.0);
+    let radicand = ring.omega_hat_sq(n) + shift * shift;
+    if radicand < 0.0 {
+        return Err(DispersionError::PastCriticalSpeed {
+            wave_number: n,
+            spin,
+            critical_spin: critical_spin(ring, n),
+        });
+    }
+    let s = libm::sqrt(radicand);
+    Ok(Branches {
+        plus: shift + s,
+        minus: shift - s,
+    })
+}
+
 #[cfg(test)]
 #[allow(clippy::float_cmp)] // exact values are the point of these checks
 mod tests {
@@ -170,6 +221,48 @@ mod tests {
             assert!((b.plus - n * spin - f.plus).abs() < 1e-9 * b.plus.abs().max(1.0));
             assert!((b.minus - n * spin - f.minus).abs() < 1e-9 * b.minus.abs().max(1.0));
         }
+    }
+
+    #[test]
+    fn the_centrifugal_tension_adds_its_term_to_eq8s_radicand() {
+        let r = ring();
+        let spin = crate::hz_to_rad_s(15.0);
+        for i in 0..40 {
+            let n = f64::from(i) * 0.25;
+            let e = fixed_frame(&r, n, spin).unwrap();
+            let c = fixed_frame_centrifugal(&r, n, spin).unwrap();
+            // Both split by ±sqrt about the same shift.
+            assert!((e.plus + e.minus - c.plus - c.minus).abs() < 1e-9 * e.plus.abs());
+            let half = |b: Branches| 0.5 * (b.plus - b.minus);
+            let n2 = n * n;
+            let term = spin * spin * (n2 - 1.0) * (n2 - 1.0) / (n2 + 1.0);
+            let gap = half(c).powi(2) - half(e).powi(2);
+            assert!(
+                (gap - term).abs() < 1e-9 * half(c).powi(2),
+                "n {n}: {gap} {term}"
+            );
+        }
+        // n = 1 and a standing ring: the same as Eq. 8.
+        assert_eq!(
+            fixed_frame_centrifugal(&r, 1.0, spin).unwrap(),
+            fixed_frame(&r, 1.0, spin).unwrap()
+        );
+        assert_eq!(
+            fixed_frame_centrifugal(&r, 3.0, 0.0).unwrap(),
+            fixed_frame(&r, 3.0, 0.0).unwrap()
+        );
+        // No critical speed.
+        let wc = critical_spin(&r, 3.0);
+        assert!(fixed_frame(&r, 3.0, 2.0 * wc).is_err());
+        assert!(fixed_frame_centrifugal(&r, 3.0, 2.0 * wc).is_ok());
+        assert!(matches!(
+            fixed_frame_centrifugal(&r, f64::NAN, 0.0),
+            Err(DispersionError::BadWaveNumber(_))
+        ));
+        assert!(matches!(
+            fixed_frame_centrifugal(&r, 2.0, f64::INFINITY),
+            Err(DispersionError::BadSpin(_))
+        ));
     }
 
     #[test]

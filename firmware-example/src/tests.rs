@@ -37,6 +37,7 @@ fn coefficients() -> Coefficients<f32, N, M> {
         wheel_inertia: 1.06,
         footprint_half_angle: 0.5,
         max_speed: 41.67,
+        centrifugal_tension: false,
     };
     Coefficients::new(&p, 10_000.0).unwrap()
 }

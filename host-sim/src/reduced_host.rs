@@ -68,6 +68,7 @@ pub fn params_from_tire(tire: &TireFile) -> Result<TireParams> {
         wheel_inertia: p.wheel_inertia,
         footprint_half_angle: FOOTPRINT_HALF_ANGLE,
         max_speed: MAX_SPEED,
+        centrifugal_tension: tire.reduced_centrifugal_tension,
     })
 }
 

@@ -34,7 +34,8 @@
 //!
 //! Every quantity carries a unit (see [`crate::units`]). Unknown tables and fields are refused,
 //! so that a misspelt key is not silently ignored. The full-model data (tread, wheel, damping)
-//! join as further tables.
+//! join as further tables, and `[reduced] centrifugal_tension = true` gives the reduced model's
+//! belt the centrifugal hoop tension that the full model's has (default: Eq. 8, without it).
 
 use crate::error::{Error, Result};
 use crate::modal_file::{self, ModeRecord, RawMode};
@@ -60,6 +61,13 @@ struct RawTire {
     friction: Option<RawFriction>,
     wheel: Option<RawWheel>,
     sidewall: Option<RawSidewall>,
+    reduced: Option<RawReduced>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReduced {
+    centrifugal_tension: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -218,6 +226,10 @@ pub struct TireFile {
     pub assumptions: Vec<(String, String)>,
     /// The full-model tables (`[tread]`, `[friction]`, `[wheel]`, `[sidewall]`).
     pub full: FullData,
+    /// `[reduced] centrifugal_tension` (default `false`): the reduced model's belt carries
+    /// its centrifugal hoop tension, as the full model's does, instead of following Eq. 8
+    /// (`ringtire::reduced::TireParams::centrifugal_tension`).
+    pub reduced_centrifugal_tension: bool,
 }
 
 fn quantity(file: &str, field: &str, text: &str, dim: Dimension) -> Result<f64> {
@@ -333,6 +345,11 @@ impl TireFile {
             .map(|(k, v)| (k.clone(), modal_file::display_value(v)))
             .collect();
         let full = full_data(file, &raw)?;
+        let reduced_centrifugal_tension = raw
+            .reduced
+            .as_ref()
+            .and_then(|r| r.centrifugal_tension)
+            .unwrap_or(false);
         Ok(Self {
             file: file.to_owned(),
             name: raw.tire.name,
@@ -345,6 +362,7 @@ impl TireFile {
             modes,
             assumptions,
             full,
+            reduced_centrifugal_tension,
         })
     }
 

@@ -26,11 +26,14 @@ fn params() -> (TireParams, f64) {
     )
 }
 
-#[test]
-fn discrete_free_vibration_matches_the_ring_and_eq8_within_half_a_percent() {
-    let (p, _) = params();
+/// Every mode's discrete frequencies (no contact) at 0, 5 and 15 Hz spin within 0.5 % of
+/// `reference` (fixed-frame branches, rad/s), and the torsion's of the consistent ring.
+fn assert_free_vibration(
+    p: &TireParams,
+    reference: fn(&Ring, f64, f64) -> Result<dispersion::Branches, dispersion::DispersionError>,
+) {
     let ring = Ring::new(p.ring, Formulation::Consistent).unwrap();
-    let c = Coefficients::<f64, N, M>::new(&p, 10_000.0).unwrap();
+    let c = Coefficients::<f64, N, M>::new(p, 10_000.0).unwrap();
     let tors = c.discrete_torsion_hz();
     assert!(
         (tors / ring.mode_frequency_hz(0) - 1.0).abs() < 0.005,
@@ -40,7 +43,7 @@ fn discrete_free_vibration_matches_the_ring_and_eq8_within_half_a_percent() {
         let spin = hz_to_rad_s(spin_hz);
         for n in 1..=N {
             let [plus, minus] = c.discrete_frequencies_hz(n, spin).unwrap();
-            let b = dispersion::fixed_frame(&ring, n as f64, spin).unwrap();
+            let b = reference(&ring, n as f64, spin).unwrap();
             let (ep, em) = (rad_s_to_hz(b.plus), rad_s_to_hz(b.minus));
             assert!(
                 (plus / ep - 1.0).abs() < 0.005,
@@ -52,6 +55,26 @@ fn discrete_free_vibration_matches_the_ring_and_eq8_within_half_a_percent() {
             );
         }
     }
+}
+
+#[test]
+fn discrete_free_vibration_matches_the_ring_and_eq8_within_half_a_percent() {
+    let (p, _) = params();
+    assert!(!p.centrifugal_tension);
+    assert_free_vibration(&p, dispersion::fixed_frame);
+}
+
+/// With `TireParams::centrifugal_tension` the same, against the rotating ring that carries
+/// its centrifugal hoop tension (`dispersion::fixed_frame_centrifugal`; the full model's
+/// rotating modes follow it, `centrifugal_tension.rs`).
+#[test]
+fn with_the_centrifugal_tension_free_vibration_matches_the_ring_that_carries_it() {
+    let (p, _) = params();
+    let p = TireParams {
+        centrifugal_tension: true,
+        ..p
+    };
+    assert_free_vibration(&p, dispersion::fixed_frame_centrifugal);
 }
 
 #[test]

@@ -146,7 +146,8 @@ pub struct Coefficients<T: Float, const N: usize, const M: usize> {
     pub(crate) kw: [T; N],
     /// Gyroscopic factor `n(n²−1)/(n²+1)`.
     pub(crate) g: [T; N],
-    /// Centripetal factor `(n²−1)²/(n²+1)`.
+    /// Centripetal factor `(n²−1)²/(n²+1)` of Eq. 8; zero with the centrifugal tension
+    /// ([`TireParams::centrifugal_tension`]), which cancels it.
     pub(crate) h: [T; N],
     /// Modal damping per unit modal mass, 1/s.
     pub(crate) c: [T; N],
@@ -564,7 +565,11 @@ impl<T: Float, const N: usize, const M: usize> Coefficients<T, N, M> {
             let wn = w(k as u32 + 1);
             kw[k] = T::from_f64(wn * wn);
             g[k] = T::from_f64(n * (n2 - 1.0) / (n2 + 1.0));
-            h[k] = T::from_f64((n2 - 1.0) * (n2 - 1.0) / (n2 + 1.0));
+            h[k] = T::from_f64(if p.centrifugal_tension {
+                0.0
+            } else {
+                (n2 - 1.0) * (n2 - 1.0) / (n2 + 1.0)
+            });
             let damp = (cr * n2 + ct) / (n2 + 1.0) + if k == 0 { 0.0 } else { cdef };
             c[k] = T::from_f64(damp);
             nf[k] = T::from_f64(n);

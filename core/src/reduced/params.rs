@@ -37,6 +37,18 @@ pub struct TireParams {
     pub footprint_half_angle: f64,
     /// Highest rolling speed the coefficients are checked for, m/s.
     pub max_speed: f64,
+    /// Whether the rotating belt carries its centrifugal hoop tension `m'·(ΩR)²` (`m'` the
+    /// belt's mass per length, `Ω` its spin): the physical rotating ring, as the full model
+    /// is. `false` is Eq. 8, which leaves that tension out (the paper's free vibration, which
+    /// acceptance item 1 checks).
+    ///
+    /// The inextensible ring's second-order length, `w + v' = −(w' − v)²/(2R)`, with the
+    /// centrifugal potential `−½m'Ω²|r|²` adds `Ω²(n² − 1)²/(n² + 1)` to each flexible mode's
+    /// stiffness per unit modal mass over Eq. 8's: in the fixed frame it cancels Eq. 8's
+    /// centripetal softening `−Ω²(n² − 1)²/(n² + 1)` exactly, leaving the gyroscopic coupling.
+    /// Free vibration is then `ω = ±g·Ω + √(g²Ω² + ω_n²)`, `g = n(n² − 1)/(n² + 1)`, with no
+    /// critical speed, and the loaded footprint does not soften with speed.
+    pub centrifugal_tension: bool,
 }
 
 /// Which parameter is bad.
@@ -184,5 +196,6 @@ pub(crate) fn p235() -> TireParams {
         wheel_inertia: 1.06,
         footprint_half_angle: 0.5,
         max_speed: 41.67,
+        centrifugal_tension: false,
     }
 }

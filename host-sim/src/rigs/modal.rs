@@ -354,10 +354,12 @@ pub fn run(args: &ModalArgs) -> Result<()> {
 
 /// The reduced model's modes: the frequencies of its discrete transition matrix (no contact)
 /// at `spin_hz`, torsion (non-rotating only) and n = 1..=max, each beside the consistent ring
-/// formula (non-rotating) or Eq. 8 (rotating, both branches).
+/// formula (non-rotating) or Eq. 8 (rotating, both branches); with the tire file's `[reduced]
+/// centrifugal_tension`, beside the rotating ring that carries it
+/// ([`ringtire::dispersion::fixed_frame_centrifugal`]).
 ///
 /// # Errors
-/// A spin past the critical speed of Eq. 8.
+/// A spin past the critical speed of Eq. 8 (where it is the reference).
 pub fn reduced_results(
     su: &super::reduced::ReducedSetup,
     ring: &Ring,
@@ -390,8 +392,12 @@ pub fn reduced_results(
                 damping_ratio: None,
             });
         } else {
-            let b = dispersion::fixed_frame(ring, n as f64, spin)
-                .map_err(|e| Error::Model(e.to_string()))?;
+            let b = if su.tire.reduced_centrifugal_tension {
+                dispersion::fixed_frame_centrifugal(ring, n as f64, spin)
+            } else {
+                dispersion::fixed_frame(ring, n as f64, spin)
+            }
+            .map_err(|e| Error::Model(e.to_string()))?;
             results.push(ModalResult {
                 wave_number: n as u32,
                 branch: "plus",
@@ -412,15 +418,25 @@ pub fn reduced_results(
 }
 
 /// The reduced model's modal rig: the frequencies of its discrete transition matrix (no
-/// contact), each against the consistent ring formula or Eq. 8.
+/// contact), each against the consistent ring formula, Eq. 8, or the ring with its
+/// centrifugal tension.
 fn run_reduced(args: &ModalArgs, out: &Out) -> Result<()> {
     let su = super::reduced::setup(&args.rig)?;
     let (n_modes, m) = su.model.size();
     let ring = Ring::new(su.tire.ring.coefficients(), Formulation::Consistent)
         .map_err(|e| Error::Model(e.to_string()))?;
     out.human(&format!(
-        "modal rig, {} ({}): reduced model, N = {n_modes}, M = {m}, {} Hz; frequencies of the discrete transition matrix, fixed spindle, no contact",
-        su.tire.name, su.tire.file, args.rig.rate_hz
+        "modal rig, {} ({}): reduced model, N = {n_modes}, M = {m}, {} Hz; frequencies of the discrete transition matrix, fixed spindle, no contact{}",
+        su.tire.name,
+        su.tire.file,
+        args.rig.rate_hz,
+        if args.spin_hz == 0.0 {
+            ""
+        } else if su.tire.reduced_centrifugal_tension {
+            "; rotating against the ring with its centrifugal tension ([reduced] centrifugal_tension)"
+        } else {
+            "; rotating against Eq. 8"
+        }
     ));
     let results = reduced_results(&su, &ring, args.spin_hz, args.max_wave_number)?;
     let mut t = Table::new(&[
