@@ -375,7 +375,39 @@ fn modal_rig_json_lists_wave_number_branch_and_frequency() {
             m["wave_number"].is_u64() && m["branch"].is_string() && m["frequency_hz"].is_number(),
             "{m}"
         );
+        assert!(m.get("centrifugal_reference_hz").is_none(), "{m}");
     }
+    // Rotating: each branch also against the ring with its centrifugal tension, which the
+    // full model's belt carries (0.05 % at n = 2, against 0.27 % from Eq. 8).
+    let o = ringtire(&[
+        "modal",
+        "--json",
+        "--max-wave-number",
+        "2",
+        "--spin-hz",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let n2: Vec<&serde_json::Value> = v["modes"]
+        .as_array()
+        .expect("modes")
+        .iter()
+        .filter(|m| m["wave_number"] == 2)
+        .collect();
+    assert_eq!(n2.len(), 2);
+    for m in n2 {
+        let with = m["centrifugal_error_percent"]
+            .as_f64()
+            .expect("centrifugal");
+        let eq8 = m["error_percent"].as_f64().expect("Eq. 8");
+        assert!(with.abs() < 0.15 && eq8.abs() > 0.15, "{m}");
+    }
+    assert!(
+        stderr(&o).contains("with centrifugal tension"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

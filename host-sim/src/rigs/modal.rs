@@ -229,7 +229,7 @@ pub fn run(args: &ModalArgs) -> Result<()> {
     ));
     let (results, hist) = if rotating_run {
         out.human(&format!(
-            "rotating at {} Hz: impulse response over {} s, fixed-frame spectra of each wave number (damping off), against Eq. 8",
+            "rotating at {} Hz: impulse response over {} s, fixed-frame spectra of each wave number (damping off), against Eq. 8 and against the ring with its centrifugal tension",
             args.spin_hz, args.duration
         ));
         rotating(
@@ -253,43 +253,80 @@ pub fn run(args: &ModalArgs) -> Result<()> {
             .find(|m| m.wave_number == n)
             .and_then(|m| m.damping_ratio)
     };
-    let mut t = Table::new(&[
+    // Rotating, also against the ring that carries its centrifugal hoop tension, as the full
+    // model's belt does (`dispersion::fixed_frame_centrifugal`; Eq. 8 leaves it out).
+    let centrifugal = |r: &ModalResult| {
+        if !rotating_run {
+            return None;
+        }
+        dispersion::fixed_frame_centrifugal(
+            &ring,
+            f64::from(r.wave_number),
+            hz_to_rad_s(args.spin_hz),
+        )
+        .ok()
+        .map(|b| rad_s_to_hz(if r.branch == "minus" { b.minus } else { b.plus }))
+    };
+    let mut columns = vec![
         "n",
         "mode",
         "branch",
         "full model (Hz)",
         "ring formula (Hz)",
         "error (%)",
-        "damping (%)",
-        "tire file (%)",
-    ]);
+    ];
+    if rotating_run {
+        columns.extend(["with centrifugal tension (Hz)", "error (%)"]);
+    }
+    columns.extend(["damping (%)", "tire file (%)"]);
+    let mut t = Table::new(&columns);
     for r in &results {
         let label = match r.wave_number {
             0 => "torsion".to_owned(),
             1 => "translation".to_owned(),
             n => format!("belt n = {n}"),
         };
-        t.row(vec![
+        let mut row = vec![
             r.wave_number.to_string(),
             label,
             r.branch.to_owned(),
             format!("{:.2}", r.frequency_hz),
             format!("{:.2}", r.reference_hz),
             format!("{:+.2}", 100.0 * (r.frequency_hz / r.reference_hz - 1.0)),
+        ];
+        if let Some(c) = centrifugal(r) {
+            row.push(format!("{c:.2}"));
+            row.push(format!("{:+.2}", 100.0 * (r.frequency_hz / c - 1.0)));
+        }
+        row.push(
             r.damping_ratio
                 .map_or("-".into(), |z| format!("{:.2}", 100.0 * z)),
+        );
+        row.push(
             file_damping(r.wave_number)
                 .filter(|_| r.damping_ratio.is_some())
                 .map_or("-".into(), |z| format!("{:.1}", 100.0 * z)),
-        ]);
+        );
+        t.row(row);
     }
     out.human(&t.render());
+    let modes: Vec<Value> = results
+        .iter()
+        .map(|r| {
+            let mut v = result_json(r);
+            if let Some(c) = centrifugal(r) {
+                v["centrifugal_reference_hz"] = json!(c);
+                v["centrifugal_error_percent"] = json!(100.0 * (r.frequency_hz / c - 1.0));
+            }
+            v
+        })
+        .collect();
     out.json(&json!({
         "tire": rig.tire.name,
         "segments": rig.model.params.segments,
         "dt_s": rig.model.dt(),
         "spin_hz": args.spin_hz,
-        "modes": results.iter().map(result_json).collect::<Vec<_>>(),
+        "modes": modes,
     }));
     if let Some(path) = &args.rig.csv {
         if hist.is_empty() {
