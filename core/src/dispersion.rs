@@ -99,6 +99,12 @@ fn check_inputs(n: f64, spin: f64) -> Result<(), DispersionError> {
     Ok(())
 }
 
+/// Eq. 8's gyroscopic shift of both fixed-frame branches, `−Ωn(n²−1)/(n²+1)`, rad/s.
+fn fixed_frame_shift(n: f64, spin: f64) -> f64 {
+    let n2 = n * n;
+    -spin * n * (n2 - 1.0) / (n2 + 1.0)
+}
+
 /// The square root of the common radicand of Eq. 2 and Eq. 8, and the `(n²+1)` helpers.
 fn root(ring: &Ring, n: f64, spin: f64) -> Result<f64, DispersionError> {
     check_inputs(n, spin)?;
@@ -154,8 +160,7 @@ pub fn body_fixed(ring: &Ring, n: f64, spin: f64) -> Result<Branches, Dispersion
 /// [`DispersionError`] for a bad argument or past the critical speed.
 pub fn fixed_frame(ring: &Ring, n: f64, spin: f64) -> Result<Branches, DispersionError> {
     let s = root(ring, n, spin)?;
-    let n2 = n * n;
-    let shift = -spin * n * (n2 - 1.0) / (n2 + 1.0); // Eq. 8
+    let shift = fixed_frame_shift(n, spin);
     Ok(Branches {
         plus: shift + s,
         minus: shift - s,
@@ -174,8 +179,7 @@ pub fn fixed_frame_centrifugal(
     spin: f64,
 ) -> Result<Branches, DispersionError> {
     check_inputs(n, spin)?;
-    let n2 = n * n;
-    let shift = -spin * n * (n2 - 1.0) / (n2 + 1.0);
+    let shift = fixed_frame_shift(n, spin);
     let radicand = ring.omega_hat_sq(n) + shift * shift;
     if radicand < 0.0 {
         return Err(DispersionError::PastCriticalSpeed {
