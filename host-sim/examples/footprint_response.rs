@@ -257,20 +257,6 @@ fn chain_terms(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> [D
     out
 }
 
-/// The lowest `count` modes of the symmetric part of `k` over the node mass `mass`, as
-/// columns (unit vectors), and the highest one's frequency, Hz.
-fn lowest_modes(k: &DMatrix<f64>, mass: f64, count: usize) -> (DMatrix<f64>, f64) {
-    let e = SymmetricEigen::new((k + k.transpose()) * (0.5 / mass));
-    let mut order: Vec<usize> = (0..e.eigenvalues.len()).collect();
-    order.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
-    let cols: Vec<DVector<f64>> = order[..count]
-        .iter()
-        .map(|&i| e.eigenvectors.column(i).into_owned())
-        .collect();
-    let top = e.eigenvalues[order[count - 1]].max(0.0).sqrt() / TAU;
-    (DMatrix::from_columns(&cols), top)
-}
-
 /// The dip response of the modal model with basis `phi` and stiffness `k` (symmetrised), the
 /// rim and Fz terms of `lin`: `u = H·(−g + S·f)`, `H = Φ(ΦᵀKΦ − ω²m)⁻¹Φᵀ + K⁻¹ −
 /// Φ(ΦᵀKΦ)⁻¹Φᵀ`, the contact forces `f = −k_node·Sᵀu` at the nodes `contact`. Returns Fz per
@@ -530,8 +516,8 @@ fn main() {
     }
 
     // Modal models of the linearised full model.
-    let (phi_c, top_c) = lowest_modes(kc, lin_l.mass, MODAL_BASIS);
-    let (phi_l, top_l) = lowest_modes(kl, lin_l.mass, MODAL_BASIS);
+    let (phi_c, top_c) = linear::lowest_modes(kc, lin_l.mass, MODAL_BASIS);
+    let (phi_l, top_l) = linear::lowest_modes(kl, lin_l.mass, MODAL_BASIS);
     // The circle's modes with the contact nodes' own vertical displacements added to the
     // basis (orthonormalised), and the circle's stiffness with the axial term loaded over the
     // contact patch.

@@ -250,6 +250,25 @@ pub fn linearise_about(model: &mut FullModel, s: &State) -> Linearised {
     }
 }
 
+/// The lowest `count` modes of the symmetric part of `k` over the node mass `mass` (kg), as
+/// columns (unit vectors), and the highest one's frequency, Hz: the basis of a modal model of
+/// a linearisation ([`Linearised::k`]), as the reduced model's ring modes are of the ring.
+///
+/// # Panics
+/// If `count` exceeds `k`'s size.
+#[must_use]
+pub fn lowest_modes(k: &DMatrix<f64>, mass: f64, count: usize) -> (DMatrix<f64>, f64) {
+    let e = SymmetricEigen::new((k + k.transpose()) * (0.5 / mass));
+    let mut order: Vec<usize> = (0..e.eigenvalues.len()).collect();
+    order.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
+    let cols: Vec<DVector<f64>> = order[..count]
+        .iter()
+        .map(|&i| e.eigenvectors.column(i).into_owned())
+        .collect();
+    let top = e.eigenvalues[order[count - 1]].max(0.0).sqrt() / std::f64::consts::TAU;
+    (DMatrix::from_columns(&cols), top)
+}
+
 /// `k` with a vertical spring `k_node` (N/m) from each node of `contact` to the road (the
 /// tread, linearised, as [`flat_contact_springs`] gives it).
 #[must_use]
