@@ -18,7 +18,8 @@
 //!    cI)Δφ + 2m'R·cI/Δφ` on the diagonal and `−m'R·cI/Δφ` between neighbours. Printed beside
 //!    nopen's own blocks (`nopen·u_n` at a node of the patch for the ring mode `u_n` laid on the
 //!    nodes).
-//! 2. **Modal models** (as `footprint_response`'s section 3: the 33 lowest modes of the circle,
+//! 2. **Modal models** (as `footprint_response`'s section 3: the 33 lowest modes of the circle
+//!    by default, or MODES of them,
 //!    the stiffness projected on the basis, the static residual of the rest where named), the
 //!    circle's modes enriched with the vertical displacement `z` of each node in contact. For
 //!    each: Fz and the centre's line load per metre of the rim's dip at 0 to 200 Hz, the static
@@ -26,15 +27,18 @@
 //!    the loaded vertical mode's centre share (the dip response's, at the frequency of its
 //!    largest |Fz| between 64 and 74 Hz; the full model's time-stepped ringing gives 0.268, the
 //!    reduced model's 0.423). "z massless": the z freedoms carry no mass, the modes all of
-//!    theirs; then also the lowest free frequencies, z condensed statically.
+//!    theirs; then also the lowest free frequencies, z condensed statically. "patch K": the
+//!    circle's stiffness with the axial term over the patch's segments taken along the loaded,
+//!    flattened belt instead of along the circle. Run with MODES = 33, 49, 65 and 97 to see
+//!    which models converge as the basis grows (the reduced model's N = 16 is 33).
 //! 3. **The reduced model's ring with the analytic string**, static: the 16 analytic mode pairs
 //!    with Eq. 3's consistent stiffness, the string of section 1 on the 20 elements of the
 //!    reduced model's footprint at its default size (pinned one element beyond each end), the
 //!    tread's springs; the centre shares under the rim's dip and under a uniform force on the
 //!    belt (on its translation, and on the string's nodes by their share of the belt's mass).
 //!
-//! Run: `cargo run --release -p ringtire-host-sim --example flat_patch_design [PRELOAD_N]`
-//! (about 1 min on the 2-core AMD EPYC VM).
+//! Run: `cargo run --release -p ringtire-host-sim --example flat_patch_design [PRELOAD_N [MODES]]`
+//! (about 1 min on the 2-core AMD EPYC VM at 33 modes).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
@@ -46,7 +50,8 @@ use std::f64::consts::{PI, TAU};
 
 /// Full-model segments (the compare stage's reference).
 const SEGMENTS: usize = 256;
-/// Modes in the modal models' bases: the reduced model's torsion and 16 cos/sin pairs.
+/// Modes in the modal models' bases by default: the reduced model's torsion and 16 cos/sin
+/// pairs.
 const MODAL_BASIS: usize = 33;
 /// Frequencies of the transfer functions, Hz.
 const FREQS: [f64; 6] = [0.0, 10.0, 50.0, 100.0, 150.0, 200.0];
@@ -78,7 +83,7 @@ fn sym(k: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// One modal model: its basis (columns), the stiffness on it, the stiffness whose static
 /// residual it adds (none: no residual), the node mass, and whether the columns past the
-/// first [`MODAL_BASIS`] (the added `z`) carry no mass.
+/// first `basis` (the added `z`) carry no mass.
 struct Modal<'a> {
     name: &'static str,
     phi: DMatrix<f64>,
@@ -86,6 +91,8 @@ struct Modal<'a> {
     residual: Option<&'a DMatrix<f64>>,
     mass: DVector<f64>,
     z_massless: bool,
+    /// How many of `phi`'s columns are the circle's modes.
+    basis: usize,
 }
 
 impl Modal<'_> {
@@ -95,7 +102,7 @@ impl Modal<'_> {
         if self.z_massless {
             for i in 0..m.nrows() {
                 for j in 0..m.ncols() {
-                    if i >= MODAL_BASIS || j >= MODAL_BASIS {
+                    if i >= self.basis || j >= self.basis {
                         m[(i, j)] = 0.0;
                     }
                 }
@@ -150,7 +157,7 @@ impl Modal<'_> {
             let row = self.phi.row(2 * i + 1).into_owned();
             kk += row.transpose() * row * k_node;
         }
-        let nm = MODAL_BASIS;
+        let nm = self.basis;
         let nz = kk.nrows() - nm;
         let kqq = kk.view((0, 0), (nm, nm)).into_owned();
         let kqz = kk.view((0, nm), (nm, nz)).into_owned();
@@ -303,6 +310,9 @@ fn main() {
     let preload: f64 = std::env::args()
         .nth(1)
         .map_or(4450.0, |s| s.parse().expect("PRELOAD_N: a number"));
+    let basis: usize = std::env::args()
+        .nth(2)
+        .map_or(MODAL_BASIS, |s| s.parse().expect("MODES: a whole number"));
     let tire = TireFile::load_or_default(None).unwrap();
     let p = params_from_tire(&tire).unwrap();
     let (mut model, loaded, circle) =
@@ -324,7 +334,8 @@ fn main() {
     );
     string_blocks(&circle, &nopen, &contact, &p);
 
-    let (phi_c, _) = linear::lowest_modes(kc, lin_l.mass, MODAL_BASIS);
+    let (phi_c, _) = linear::lowest_modes(kc, lin_l.mass, basis);
+    println!("# {basis} circle modes in the modal models' bases");
     let with = |extra: Vec<DVector<f64>>| {
         let mut cols: Vec<DVector<f64>> = phi_c.column_iter().map(|c| c.into_owned()).collect();
         cols.extend(extra);
@@ -363,7 +374,7 @@ fn main() {
     // off); the first two are the linearisations themselves, every node free.
     #[allow(clippy::type_complexity)]
     #[rustfmt::skip]
-    let table: [(&str, &DMatrix<f64>, &DMatrix<f64>, Option<&DMatrix<f64>>, bool, bool); 11] = [
+    let table: [(&str, &DMatrix<f64>, &DMatrix<f64>, Option<&DMatrix<f64>>, bool, bool); 15] = [
         ("loaded, every node", &every, kl, None, false, false),
         ("patch K, every node", &every, kp, None, false, false),
         ("circle modes, circle K", pc, kc, Some(kc), false, false),
@@ -373,6 +384,10 @@ fn main() {
         ("+ z, nopen, no residual", pz, np, None, false, false),
         ("+ z, nopen, no residual, z massless", pz, np, None, true, false),
         ("+ z, nopen, circle's residual, z massless", pz, np, Some(kc), true, false),
+        ("circle modes, patch K, no residual", pc, kp, None, false, false),
+        ("circle modes, patch K, its residual", pc, kp, Some(kp), false, false),
+        ("+ z, patch K, no residual", pz, kp, None, false, false),
+        ("+ z, patch K, no residual, z massless", pz, kp, None, true, false),
         ("+ 3 half-sines, patch K", b3, kp, Some(kp), false, false),
         ("+ 5 half-sines, patch K", b5, kp, Some(kp), false, false),
     ];
@@ -388,6 +403,7 @@ fn main() {
                 all.clone()
             },
             z_massless,
+            basis,
         };
         (
             m,
