@@ -29,7 +29,8 @@
 //!    reduced model's 0.423). "z massless": the z freedoms carry no mass, the modes all of
 //!    theirs; then also the lowest free frequencies, z condensed statically. "patch K": the
 //!    circle's stiffness with the axial term over the patch's segments taken along the loaded,
-//!    flattened belt instead of along the circle. Run with MODES = 33, 49, 65 and 97 to see
+//!    flattened belt instead of along the circle; "+ x and z", both components of each node in
+//!    contact added to the basis. Run with MODES = 33, 49, 65 and 97 to see
 //!    which models converge as the basis grows (the reduced model's N = 16 is 33).
 //! 3. **The reduced model's ring with the analytic string**, static: the 16 analytic mode pairs
 //!    with Eq. 3's consistent stiffness, the string of section 1 on the 20 elements of the
@@ -347,6 +348,17 @@ fn main() {
         e
     };
     let phi_z = with(contact.iter().map(|&i| unit_z(i)).collect());
+    // Both components of each node in contact (x along the road, then z).
+    let phi_xz = with(
+        contact
+            .iter()
+            .flat_map(|&i| {
+                let mut e = DVector::zeros(2 * nn);
+                e[2 * i] = 1.0;
+                [e, unit_z(i)]
+            })
+            .collect(),
+    );
     // Half-sine shapes over the patch, from the node before it to the node after it.
     let bubbles = |count: usize| {
         let (a, b) = (c0 - 1, c1 + 1);
@@ -368,13 +380,13 @@ fn main() {
         no_patch_mass[2 * i + 1] = 0.0;
     }
     let every = DMatrix::identity(2 * nn, 2 * nn);
-    let (pc, pz, b3, b5) = (&phi_c, &phi_z, &bubbles(3), &bubbles(5));
+    let (pc, pz, pxz, b3, b5) = (&phi_c, &phi_z, &phi_xz, &bubbles(3), &bubbles(5));
     let (kp, np) = (&k_patch, &nopen);
     // (name, basis, stiffness, residual's stiffness, z massless, the patch's vertical mass
     // off); the first two are the linearisations themselves, every node free.
     #[allow(clippy::type_complexity)]
     #[rustfmt::skip]
-    let table: [(&str, &DMatrix<f64>, &DMatrix<f64>, Option<&DMatrix<f64>>, bool, bool); 15] = [
+    let table: [(&str, &DMatrix<f64>, &DMatrix<f64>, Option<&DMatrix<f64>>, bool, bool); 17] = [
         ("loaded, every node", &every, kl, None, false, false),
         ("patch K, every node", &every, kp, None, false, false),
         ("circle modes, circle K", pc, kc, Some(kc), false, false),
@@ -388,6 +400,8 @@ fn main() {
         ("circle modes, patch K, its residual", pc, kp, Some(kp), false, false),
         ("+ z, patch K, no residual", pz, kp, None, false, false),
         ("+ z, patch K, no residual, z massless", pz, kp, None, true, false),
+        ("+ x and z, patch K, no residual", pxz, kp, None, false, false),
+        ("+ x and z, patch K, no residual, x and z massless", pxz, kp, None, true, false),
         ("+ 3 half-sines, patch K", b3, kp, Some(kp), false, false),
         ("+ 5 half-sines, patch K", b5, kp, Some(kp), false, false),
     ];
