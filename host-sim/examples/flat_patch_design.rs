@@ -39,7 +39,7 @@
 //!    belt (on its translation, and on the string's nodes by their share of the belt's mass).
 //!
 //! Run: `cargo run --release -p ringtire-host-sim --example flat_patch_design [PRELOAD_N [MODES]]`
-//! (about 1 min on the 2-core AMD EPYC VM at 33 modes).
+//! (about 25 s on the 2-core AMD EPYC VM, at 33 or 65 modes).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
