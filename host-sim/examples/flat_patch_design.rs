@@ -43,7 +43,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
-use ringtire_host_sim::full::{FullModel, State as FullState, linear};
+use ringtire_host_sim::full::{State as FullState, linear};
 use ringtire_host_sim::reduced_host::params_from_tire;
 use ringtire_host_sim::rigs::cleat;
 use ringtire_host_sim::tire_file::TireFile;
@@ -56,27 +56,6 @@ const SEGMENTS: usize = 256;
 const MODAL_BASIS: usize = 33;
 /// Frequencies of the transfer functions, Hz.
 const FREQS: [f64; 6] = [0.0, 10.0, 50.0, 100.0, 150.0, 200.0];
-
-/// The belt chain's axial part `Σ EA/l0·t·tᵀ` of the stiffness at `s`, over the segments
-/// `keep` selects.
-fn chain_axial(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> DMatrix<f64> {
-    let nn = s.pos.len();
-    let mut out = DMatrix::zeros(2 * nn, 2 * nn);
-    for j in (0..nn).filter(|&j| keep(j)) {
-        let jn = (j + 1) % nn;
-        let d = [s.pos[jn][0] - s.pos[j][0], s.pos[jn][1] - s.pos[j][1]];
-        let l = d[0].hypot(d[1]);
-        let t = [d[0] / l, d[1] / l];
-        for (p, q) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-            let v = m.d.ka * t[p] * t[q];
-            out[(2 * j + p, 2 * j + q)] += v;
-            out[(2 * jn + p, 2 * jn + q)] += v;
-            out[(2 * j + p, 2 * jn + q)] -= v;
-            out[(2 * jn + p, 2 * j + q)] -= v;
-        }
-    }
-    out
-}
 
 fn sym(k: &DMatrix<f64>) -> DMatrix<f64> {
     (k + k.transpose()) * 0.5
@@ -132,22 +111,7 @@ impl Modal<'_> {
             h += krs.try_inverse().unwrap()
                 - &self.phi * kr_red.try_inverse().unwrap() * self.phi.transpose();
         }
-        let z: Vec<usize> = contact.iter().map(|&i| 2 * i + 1).collect();
-        let hl = &h * load;
-        let mut a = DMatrix::<f64>::identity(z.len(), z.len());
-        let mut rhs = DVector::<f64>::zeros(z.len());
-        for (p, &ip) in z.iter().enumerate() {
-            rhs[p] = hl[ip];
-            for (q, &iq) in z.iter().enumerate() {
-                a[(p, q)] += k_node * h[(ip, iq)];
-            }
-        }
-        let uc = a.lu().solve(&rhs).unwrap();
-        let mut force = load.clone();
-        for (p, &ip) in z.iter().enumerate() {
-            force[ip] -= k_node * uc[p];
-        }
-        &h * force
+        linear::on_contact_springs(&h, load, contact, k_node)
     }
 
     /// The lowest free frequencies (Hz) with the contact springs, the massless `z` condensed
@@ -326,8 +290,9 @@ fn main() {
     let (kl, kc) = (&lin_l.k, &lin_c.k);
     let (c0, c1) = (contact[0], contact[contact.len() - 1]);
     let patch = move |j: usize| j >= c0 && j < c1;
-    let ax_cp = chain_axial(&model, &circle, &patch);
-    let k_patch = kc + (chain_axial(&model, &loaded, &patch) - &ax_cp);
+    let [ax_cp, _] = linear::chain_terms(&model, &circle, &patch);
+    let [ax_lp, _] = linear::chain_terms(&model, &loaded, &patch);
+    let k_patch = kc + (ax_lp - &ax_cp);
     let nopen = kc - &ax_cp;
     println!(
         "# {preload} N, {} nodes in contact ({c0} to {c1})",
@@ -429,7 +394,7 @@ fn main() {
         )
     });
     let n = 2 * nn;
-    let down = DVector::from_iterator(n, (0..n).map(|i| if i % 2 == 1 { -1.0 } else { 0.0 }));
+    let down = linear::uniform_down(n);
     let len = TAU * model.params.belt_radius / nn as f64;
     println!(
         "# 2. modal models: Fz/z (N/m) and the centre's line load/z (N/m per m) at 0, 10, 50, 100, 150, 200 Hz;"

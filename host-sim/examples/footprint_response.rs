@@ -52,9 +52,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use ringtire::reduced::{
     DEFAULT_M, DEFAULT_N, FlatRoad, Input, RoadProfile, Spin as RSpin, State, step,
 };
-use ringtire_host_sim::full::{
-    Control, FullModel, Road, Spin, Spindle, State as FullState, Surface, linear,
-};
+use ringtire_host_sim::full::{Control, Road, Spin, Spindle, State as FullState, Surface, linear};
 use ringtire_host_sim::rigs::{cleat, reduced};
 use ringtire_host_sim::tire_file::TireFile;
 use std::f64::consts::{PI, TAU};
@@ -229,34 +227,6 @@ fn reduced_run(tire: &TireFile, preload: f64) -> Record {
     rec
 }
 
-/// The belt chain's axial part `Σ EA/l0·t·tᵀ` and tension part `Σ (T/l)(I − t·tᵀ)` of the
-/// stiffness at `s`, over the segments `keep` selects.
-fn chain_terms(m: &FullModel, s: &FullState, keep: &dyn Fn(usize) -> bool) -> [DMatrix<f64>; 2] {
-    let nn = s.pos.len();
-    let mut out = [
-        DMatrix::zeros(2 * nn, 2 * nn),
-        DMatrix::zeros(2 * nn, 2 * nn),
-    ];
-    for j in (0..nn).filter(|&j| keep(j)) {
-        let jn = (j + 1) % nn;
-        let d = [s.pos[jn][0] - s.pos[j][0], s.pos[jn][1] - s.pos[j][1]];
-        let l = d[0].hypot(d[1]);
-        let t = [d[0] / l, d[1] / l];
-        let tension = m.d.ka * (l - m.d.l0);
-        for (p, q) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-            let tt = t[p] * t[q];
-            let eye = if p == q { 1.0 } else { 0.0 };
-            for (mat, v) in out.iter_mut().zip([m.d.ka * tt, tension / l * (eye - tt)]) {
-                mat[(2 * j + p, 2 * j + q)] += v;
-                mat[(2 * jn + p, 2 * jn + q)] += v;
-                mat[(2 * j + p, 2 * jn + q)] -= v;
-                mat[(2 * jn + p, 2 * j + q)] -= v;
-            }
-        }
-    }
-    out
-}
-
 /// The dip response of the modal model with basis `phi` and stiffness `k` (symmetrised), the
 /// rim and Fz terms of `lin`: `u = H·(−g + S·f)`, `H = Φ(ΦᵀKΦ − ω²m)⁻¹Φᵀ + K⁻¹ −
 /// Φ(ΦᵀKΦ)⁻¹Φᵀ`, the contact forces `f = −k_node·Sᵀu` at the nodes `contact`. Returns Fz per
@@ -278,22 +248,7 @@ fn modal_dip(
     }
     let h = ks.try_inverse().unwrap() - phi * kr.try_inverse().unwrap() * phi.transpose()
         + phi * dyn_r.try_inverse().unwrap() * phi.transpose();
-    let z: Vec<usize> = contact.iter().map(|&i| 2 * i + 1).collect();
-    let hg = &h * &lin.g;
-    let mut a = DMatrix::<f64>::identity(z.len(), z.len());
-    let mut rhs = DVector::<f64>::zeros(z.len());
-    for (p, &ip) in z.iter().enumerate() {
-        rhs[p] = -hg[ip];
-        for (q, &iq) in z.iter().enumerate() {
-            a[(p, q)] += k_node * h[(ip, iq)];
-        }
-    }
-    let uc = a.lu().solve(&rhs).unwrap();
-    let mut force = -lin.g.clone();
-    for (p, &ip) in z.iter().enumerate() {
-        force[ip] -= k_node * uc[p];
-    }
-    let u = &h * force;
+    let u = linear::on_contact_springs(&h, &-&lin.g, contact, k_node);
     (lin.a.dot(&u) - lin.b, u)
 }
 
@@ -463,10 +418,10 @@ fn main() {
     let (c0, c1) = (contact[0], contact[contact.len() - 1]);
     let patch = move |j: usize| j >= c0 && j < c1;
     let all = |_: usize| true;
-    let [ax_l, ten_l] = chain_terms(&model, &loaded, &all);
-    let [ax_c, ten_c] = chain_terms(&model, &circle, &all);
-    let [ax_lp, _] = chain_terms(&model, &loaded, &patch);
-    let [ax_cp, _] = chain_terms(&model, &circle, &patch);
+    let [ax_l, ten_l] = linear::chain_terms(&model, &loaded, &all);
+    let [ax_c, ten_c] = linear::chain_terms(&model, &circle, &all);
+    let [ax_lp, _] = linear::chain_terms(&model, &loaded, &patch);
+    let [ax_cp, _] = linear::chain_terms(&model, &circle, &patch);
     let rest = (kl - kc) - ((&ax_l + &ten_l) - (&ax_c + &ten_c));
     println!(
         "# {preload} N, {} nodes in contact; |K_loaded − K_circle| = {:.3e} N/m, of which the \

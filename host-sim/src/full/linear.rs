@@ -269,6 +269,78 @@ pub fn lowest_modes(k: &DMatrix<f64>, mass: f64, count: usize) -> (DMatrix<f64>,
     (DMatrix::from_columns(&cols), top)
 }
 
+/// The belt chain's axial part `Σ EA/l0·t·tᵀ` and tension part `Σ (T/l)(I − t·tᵀ)` of the
+/// stiffness at `s` (N/m, node-major), over the segments `keep` selects (segment `j` joins
+/// nodes `j` and `j + 1`).
+#[must_use]
+pub fn chain_terms(m: &FullModel, s: &State, keep: &dyn Fn(usize) -> bool) -> [DMatrix<f64>; 2] {
+    let nn = s.pos.len();
+    let mut out = [
+        DMatrix::zeros(2 * nn, 2 * nn),
+        DMatrix::zeros(2 * nn, 2 * nn),
+    ];
+    for j in (0..nn).filter(|&j| keep(j)) {
+        let jn = (j + 1) % nn;
+        let d = [s.pos[jn][0] - s.pos[j][0], s.pos[jn][1] - s.pos[j][1]];
+        let l = d[0].hypot(d[1]);
+        let t = [d[0] / l, d[1] / l];
+        let tension = m.d.ka * (l - m.d.l0);
+        for (p, q) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let tt = t[p] * t[q];
+            let eye = if p == q { 1.0 } else { 0.0 };
+            for (mat, v) in out.iter_mut().zip([m.d.ka * tt, tension / l * (eye - tt)]) {
+                mat[(2 * j + p, 2 * j + q)] += v;
+                mat[(2 * jn + p, 2 * jn + q)] += v;
+                mat[(2 * j + p, 2 * jn + q)] -= v;
+                mat[(2 * jn + p, 2 * j + q)] -= v;
+            }
+        }
+    }
+    out
+}
+
+/// The node displacements of a model with flexibility `h` (m/N, node-major) under the node
+/// forces `load`, with the nodes `contact` held to the road by vertical springs `k_node`
+/// (N/m): `u = h·(load + S·f)`, `f = −k_node·Sᵀu`, solved on the contact nodes.
+///
+/// # Panics
+/// If the condensed system on the contact nodes is singular.
+#[must_use]
+pub fn on_contact_springs(
+    h: &DMatrix<f64>,
+    load: &DVector<f64>,
+    contact: &[usize],
+    k_node: f64,
+) -> DVector<f64> {
+    let z: Vec<usize> = contact.iter().map(|&i| 2 * i + 1).collect();
+    let hl = h * load;
+    let mut a = DMatrix::<f64>::identity(z.len(), z.len());
+    let mut rhs = DVector::<f64>::zeros(z.len());
+    for (p, &ip) in z.iter().enumerate() {
+        rhs[p] = hl[ip];
+        for (q, &iq) in z.iter().enumerate() {
+            a[(p, q)] += k_node * h[(ip, iq)];
+        }
+    }
+    #[allow(clippy::expect_used)] // documented panic: a host-side analysis helper
+    let uc = a
+        .lu()
+        .solve(&rhs)
+        .expect("the contact springs' system is singular");
+    let mut force = load.clone();
+    for (p, &ip) in z.iter().enumerate() {
+        force[ip] -= k_node * uc[p];
+    }
+    h * force
+}
+
+/// A unit downward force on every node (node-major, `n` values), the load the belt's own
+/// vertical vibration puts on it with the rim held.
+#[must_use]
+pub fn uniform_down(n: usize) -> DVector<f64> {
+    DVector::from_iterator(n, (0..n).map(|i| if i % 2 == 1 { -1.0 } else { 0.0 }))
+}
+
 /// `k` with a vertical spring `k_node` (N/m) from each node of `contact` to the road (the
 /// tread, linearised, as [`flat_contact_springs`] gives it).
 #[must_use]
@@ -348,8 +420,7 @@ impl Linearised {
         let n = am.nrows();
         let lu = am.lu();
         let dip = -lu.solve(&self.g)?;
-        let down = DVector::from_iterator(n, (0..n).map(|i| if i % 2 == 1 { -1.0 } else { 0.0 }));
-        let body = lu.solve(&down)?;
+        let body = lu.solve(&uniform_down(n))?;
         Some((
             contact_shares(&dip, contact),
             contact_shares(&body, contact),
